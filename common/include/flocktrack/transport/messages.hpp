@@ -1,0 +1,90 @@
+// The samples that cross the wire between world and agents. Plain structs with
+// no vendor types; each backend maps them 1:1 onto its IDL-generated types
+// (idl/flocktrack.idl). Vectors are always 3 doubles: 2-D runs leave z = 0.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+
+namespace flocktrack::transport {
+
+using Vec3 = std::array<double, 3>;
+
+// agent -> world: "I exist, give me an id". token is random per agent process.
+struct JoinRequest {
+  std::uint64_t token = 0;
+  std::int32_t pid = 0;
+  std::string host;
+};
+
+// world -> agents (all agents read it; each keeps the one with its token).
+struct Assignment {
+  std::uint64_t token = 0;
+  std::int32_t id = -1;
+};
+
+// world -> agents: everything an agent needs to compute its control.
+// scenario_text is the protobuf text of the validated scenario (gains,
+// lattice, obstacles, ...); law is "nocom", "single" or "multi".
+struct RunConfig {
+  std::uint64_t run_id = 0;
+  std::string scenario_text;
+  std::string law;
+  std::int32_t agents = 0;
+};
+
+enum class RunPhase : std::uint8_t { Running = 0, Done = 1, Aborted = 2 };
+
+// world -> agents: run start/stop.
+struct RunStatus {
+  std::uint64_t run_id = 0;
+  RunPhase phase = RunPhase::Running;
+  std::uint32_t step = 0;
+  std::string reason;
+};
+
+// world -> agent `id` only (O(1) per agent per step): its own state at `step`,
+// the target, and how many in-range neighbours the lock-step barrier waits for.
+struct Body {
+  std::int32_t id = -1;
+  std::uint32_t step = 0;
+  double t = 0.0;
+  Vec3 q{};
+  Vec3 p{};
+  Vec3 target_q{};
+  Vec3 target_p{};
+  std::int32_t expected_neighbours = 0;  // true |N_i| at this step
+  std::int32_t alive = 0;                // agents in the flock at this step
+};
+
+// agent -> agents in range: the state it used for `step`.
+struct NeighborState {
+  std::int32_t id = -1;
+  std::uint32_t step = 0;
+  Vec3 q{};
+  Vec3 p{};
+};
+
+// What an agent's transport did during one step, reported to the world.
+struct StepLoad {
+  std::uint32_t state_rx_samples = 0;   // NeighborState samples received
+  std::uint32_t state_rx_in_range = 0;  // ... of which within r (used)
+  std::uint64_t rx_bytes = 0;           // serialized payload bytes, all topics
+  std::uint32_t tx_samples = 0;         // all topics
+  std::uint64_t tx_bytes = 0;
+  std::uint32_t discovery_events = 0;   // endpoint matches/unmatches, partition changes
+  std::uint32_t rejected_samples = 0;   // NaN/inf/absurd samples dropped
+};
+
+// agent -> world: the control for `step` and proof of which neighbours it used.
+struct Control {
+  std::int32_t id = -1;
+  std::uint32_t step = 0;
+  Vec3 u{};
+  std::int32_t neighbour_count = 0;
+  std::uint64_t neighbour_checksum = 0;  // see neighbour_checksum() in common
+  StepLoad load;
+};
+
+}  // namespace flocktrack::transport

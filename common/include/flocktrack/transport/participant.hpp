@@ -1,0 +1,163 @@
+// The small transport interface that world and agent see. One implementation
+// per DDS vendor (fastdds/, cyclonedds/) plus an in-process one for tests;
+// no vendor header is ever included from here.
+//
+// Counting lives in this layer, not in the backends: every typed write and
+// take goes through Writer<T>/Reader<T> below, which add the sample and its
+// XCDR1 serialized size to the participant's Counters. So both vendors report
+// identical counts for identical traffic.
+#pragma once
+
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "flocktrack/transport/counters.hpp"
+#include "flocktrack/transport/serialized_size.hpp"
+#include "flocktrack/transport/topics.hpp"
+
+namespace flocktrack::transport {
+
+// Partition names select which readers a writer reaches (a writer reaches a
+// reader when their partition sets intersect). Empty = the default partition.
+using Partitions = std::vector<std::string>;
+
+// ---- what a backend implements ---------------------------------------------
+
+// Type-erased endpoints: `sample` points to the message type of the endpoint's
+// Topic (see TopicTraits); `out` to a std::vector of it. The typed wrappers
+// below are the only callers, so the cast in the backend is always right.
+class RawWriter {
+ public:
+  virtual ~RawWriter() = default;
+  virtual void write(const void* sample) = 0;
+  virtual void set_partitions(const Partitions& partitions) = 0;
+  virtual int matched_readers() const = 0;
+};
+
+class RawReader {
+ public:
+  virtual ~RawReader() = default;
+  // Appends every sample received since the last call to *out; returns how many.
+  virtual std::size_t take(void* out) = 0;
+  virtual void set_partitions(const Partitions& partitions) = 0;
+  virtual int matched_writers() const = 0;
+};
+
+class Participant;
+
+// ---- what world and agent use -----------------------------------------------
+
+template <class T>
+class Writer {
+ public:
+  Writer(std::unique_ptr<RawWriter> raw, Counters& counters)
+      : raw_(std::move(raw)), counters_(counters) {}
+  void write(const T& sample) {
+    raw_->write(&sample);
+    counters_.add_sent(TopicTraits<T>::id, serialized_size(sample));
+  }
+  void set_partitions(const Partitions& partitions) {
+    raw_->set_partitions(partitions);
+    counters_.add_partition_change();
+  }
+  int matched_readers() const { return raw_->matched_readers(); }
+
+ private:
+  std::unique_ptr<RawWriter> raw_;
+  Counters& counters_;
+};
+
+template <class T>
+class Reader {
+ public:
+  Reader(std::unique_ptr<RawReader> raw, Counters& counters)
+      : raw_(std::move(raw)), counters_(counters) {}
+  // Appends the new samples to out; returns how many were appended.
+  std::size_t take(std::vector<T>& out) {
+    const std::size_t before = out.size();
+    const std::size_t n = raw_->take(&out);
+    for (std::size_t i = before; i < out.size(); ++i)
+      counters_.add_received(TopicTraits<T>::id, serialized_size(out[i]));
+    return n;
+  }
+  void set_partitions(const Partitions& partitions) {
+    raw_->set_partitions(partitions);
+    counters_.add_partition_change();
+  }
+  int matched_writers() const { return raw_->matched_writers(); }
+
+ private:
+  std::unique_ptr<RawReader> raw_;
+  Counters& counters_;
+};
+
+struct ParticipantConfig {
+  int domain_id = 0;
+  std::string name;  // for logs and discovery names, e.g. "world", "agent-1234"
+  // How many participants the run will have at most (sizes unicast peer lists
+  // and participant indices where the backend needs it).
+  int max_participants = 130;
+  // Network. The default keeps every packet on loopback: bind to 127.0.0.1,
+  // no multicast, unicast discovery among localhost peers (DESIGN §6b).
+  // Containers set interface_address to their own interface (or "" for the
+  // vendor's choice) and list peers by host name or address, or enable
+  // multicast on the container bridge.
+  std::string interface_address = "127.0.0.1";
+  std::vector<std::string> peers;  // empty: localhost peers
+  bool multicast = false;
+
+  // Fills the network fields from FLOCKTRACK_DDS_INTERFACE,
+  // FLOCKTRACK_DDS_PEERS (comma-separated) and FLOCKTRACK_DDS_MULTICAST (0/1),
+  // keeping the defaults above for unset variables. Throws
+  // std::invalid_argument on a malformed value.
+  static ParticipantConfig from_environment(int domain_id, std::string name, int max_participants);
+};
+
+class Participant {
+ public:
+  virtual ~Participant() = default;
+  Participant(const Participant&) = delete;
+  Participant& operator=(const Participant&) = delete;
+
+  template <class T>
+  std::unique_ptr<Writer<T>> create_writer(const Partitions& partitions = {}) {
+    return std::make_unique<Writer<T>>(make_writer(TopicTraits<T>::id, partitions), counters_);
+  }
+  template <class T>
+  std::unique_ptr<Reader<T>> create_reader(const Partitions& partitions = {}) {
+    return std::make_unique<Reader<T>>(make_reader(TopicTraits<T>::id, partitions), counters_);
+  }
+
+  // Blocks until some reader of this participant got data since the last
+  // call, or the timeout passed. Returns false on timeout. Spurious true is
+  // allowed: callers re-check what they wait for.
+  bool wait_for_data(std::chrono::milliseconds timeout);
+
+  Counters& counters() { return counters_; }
+  const Counters& counters() const { return counters_; }
+  virtual std::string vendor() const = 0;
+
+ protected:
+  Participant() = default;
+  virtual std::unique_ptr<RawWriter> make_writer(Topic topic, const Partitions& partitions) = 0;
+  virtual std::unique_ptr<RawReader> make_reader(Topic topic, const Partitions& partitions) = 0;
+
+  // Backends call these from their listener threads.
+  void notify_data();
+  void notify_discovery_event() { counters_.add_discovery_event(); }
+
+ private:
+  Counters counters_;
+  std::mutex wake_mutex_;
+  std::condition_variable wake_;
+  std::uint64_t data_generation_ = 0;
+  std::uint64_t seen_generation_ = 0;
+};
+
+}  // namespace flocktrack::transport

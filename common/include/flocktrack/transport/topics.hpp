@@ -1,0 +1,53 @@
+// Which topic each message travels on, and the QoS meaning every backend must
+// give it. Backends translate TopicQos to their vendor's QoS; they never pick
+// their own.
+#pragma once
+
+#include <cstdint>
+#include <string_view>
+
+#include "flocktrack/transport/messages.hpp"
+
+namespace flocktrack::transport {
+
+enum class Topic : std::uint8_t { Join, Assignment, Config, Status, Body, State, Control };
+inline constexpr int kTopicCount = 7;
+
+struct TopicQos {
+  bool reliable = true;
+  // A reader that matches late still gets the writer's last `depth` samples
+  // per instance. The lock-step barrier relies on it: a neighbour matched
+  // after it wrote step k still delivers step k.
+  bool transient_local = false;
+  // Keep-last depth per instance (per key), never across instances.
+  int depth = 1;
+  // Keyed topics keep one history per key (the `key` field), so one busy
+  // writer cannot push another writer's sample out of a reader's history.
+  bool keyed = false;
+};
+
+template <class T>
+struct TopicTraits;
+
+#define FLOCKTRACK_TOPIC(TYPE, ID, NAME, RELIABLE, TRANSIENT, DEPTH, KEYED) \
+  template <>                                                               \
+  struct TopicTraits<TYPE> {                                                \
+    static constexpr Topic id = Topic::ID;                                  \
+    static constexpr std::string_view name = NAME;                          \
+    static constexpr TopicQos qos{RELIABLE, TRANSIENT, DEPTH, KEYED};       \
+  };
+
+//               type           id          DDS topic name   rel.  t-local depth keyed
+FLOCKTRACK_TOPIC(JoinRequest,   Join,       "ft_join",       true, true,   1,    true)   // key: token
+FLOCKTRACK_TOPIC(Assignment,    Assignment, "ft_assignment", true, true,   1,    true)   // key: token
+FLOCKTRACK_TOPIC(RunConfig,     Config,     "ft_config",     true, true,   1,    false)
+FLOCKTRACK_TOPIC(RunStatus,     Status,     "ft_status",     true, true,   1,    false)
+FLOCKTRACK_TOPIC(Body,          Body,       "ft_body",       true, true,   2,    true)   // key: id
+FLOCKTRACK_TOPIC(NeighborState, State,      "ft_state",      true, true,   2,    true)   // key: id
+FLOCKTRACK_TOPIC(Control,       Control,    "ft_control",    true, false,  4,    true)   // key: id
+#undef FLOCKTRACK_TOPIC
+
+std::string_view topic_name(Topic topic);
+TopicQos topic_qos(Topic topic);
+
+}  // namespace flocktrack::transport
