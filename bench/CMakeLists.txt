@@ -1,1 +1,1 @@
-# filled in as the code lands
+# benchmarks are added here as they land

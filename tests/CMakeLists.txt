@@ -1,1 +1,20 @@
-# filled in as the code lands
+# Tests mirror the source layout. Labels: unit (fast, pure), process (real
+# processes and real DDS), slow (long end-to-end runs), docker (real engine).
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+foreach(dir common target io world agent tools)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
+foreach(b IN ITEMS fastdds cyclonedds)
+  if(b IN_LIST FLOCKTRACK_BACKENDS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/transport/${b}/CMakeLists.txt)
+    add_subdirectory(transport/${b})
+  endif()
+endforeach()
+foreach(dir process docker)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()

@@ -1,1 +1,1 @@
-# filled in as the code lands
+add_subdirectory(flocktrack)

@@ -15,9 +15,6 @@ if(FLOCKTRACK_DDS STREQUAL "cyclonedds" OR FLOCKTRACK_DDS STREQUAL "both")
   add_subdirectory(cyclonedds)
   list(APPEND FLOCKTRACK_BACKENDS cyclonedds)
 endif()
-# In-process backend: world and agents as threads of one process (tests).
-add_subdirectory(inprocess)
-list(APPEND FLOCKTRACK_BACKENDS inprocess)
 set(FLOCKTRACK_BACKENDS ${FLOCKTRACK_BACKENDS} PARENT_SCOPE)
 
 add_subdirectory(select)

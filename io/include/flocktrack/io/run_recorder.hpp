@@ -1,0 +1,83 @@
+// Writes a run's output folder, the same for `flocktrack sim` and the
+// distributed world:
+//   metrics.csv      one row per step, %.17g
+//   snapshots.csv    every agent's state every `snapshot_every` steps
+//   record.pb        length-delimited protobuf frames, flushed frame by frame
+//   summary.json     written by finish()
+//   final_state.csv  written by finish()
+#pragma once
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "flocktrack/common/flock_metrics.hpp"
+#include "flocktrack/io/json.hpp"
+#include "flocktrack/io/scenario.hpp"
+
+namespace flocktrack::io {
+
+struct RecorderOptions {
+  std::string source = "sim";  // "sim" or "world"
+  std::string dds;             // backend name for distributed runs
+  int snapshot_every = 50;     // steps between snapshots; 0 = first and last only
+};
+
+// Per-step facts only a distributed run has.
+struct StepExtras {
+  int alive = -1;             // -1: not applicable (all agents)
+  int neighbour_misses = 0;
+  double step_wall_s = 0.0;
+};
+
+class RunRecorder {
+ public:
+  // Creates dir if needed. Throws std::runtime_error if it cannot write there.
+  RunRecorder(const std::filesystem::path& dir, const Scenario& scenario, Law law, RecorderOptions options);
+  ~RunRecorder();
+  RunRecorder(const RunRecorder&) = delete;
+  RunRecorder& operator=(const RunRecorder&) = delete;
+
+  // The state before step 1 (t = 0).
+  void record_initial(std::span<const AgentState> agents, const FlockMetrics& metrics);
+  // The state after `step` steps (t = step·dt). `agents` in ascending id.
+  void record_step(int step, double t, const FlockMetrics& metrics, const Vec& target_q,
+                   std::span<const AgentState> agents, const StepExtras& extras = {});
+  void record_dropped(int id, int step, const std::string& reason);
+
+  // Extra summary fields (neighbour_misses, load headlines, ...).
+  JsonObject& summary_extras() { return extras_; }
+
+  // Writes summary.json and final_state.csv, the record's end frame. Returns the summary.
+  JsonObject finish(std::span<const AgentState> final_agents, bool completed, const std::string& reason,
+                    double wall_s);
+
+  const std::filesystem::path& dir() const { return dir_; }
+
+ private:
+  void write_frame(const std::string& bytes);
+  void write_snapshot(int step, double t, std::span<const AgentState> agents);
+  bool is_snapshot_step(int step) const;
+
+  std::filesystem::path dir_;
+  const Scenario& scenario_;
+  Law law_;
+  RecorderOptions options_;
+  std::unique_ptr<FILE, int (*)(FILE*)> metrics_;
+  std::unique_ptr<FILE, int (*)(FILE*)> snapshots_;
+  std::ofstream record_;
+  GapCounter gap_;
+  std::vector<AgentState> previous_;  // positions one step back, for the gap counter
+  std::vector<double> t_, err_, min_pair_;
+  int last_snapshot_step_ = -1;
+  int components_final_ = 0, largest_final_ = 0;
+  int steps_recorded_ = 0;
+  JsonObject extras_;
+};
+
+}  // namespace flocktrack::io

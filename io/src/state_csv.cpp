@@ -1,0 +1,121 @@
+#include "flocktrack/io/state_csv.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <memory>
+#include <sstream>
+
+namespace flocktrack::io {
+namespace {
+
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> cells;
+  std::stringstream s(line);
+  for (std::string cell; std::getline(s, cell, ',');) {
+    while (!cell.empty() && (cell.back() == '\r' || cell.back() == ' ')) cell.pop_back();
+    while (!cell.empty() && cell.front() == ' ') cell.erase(cell.begin());
+    cells.push_back(cell);
+  }
+  return cells;
+}
+
+std::string joined(const std::vector<std::string>& v) {
+  std::string s;
+  for (const auto& x : v) s += (s.empty() ? "" : ",") + x;
+  return s;
+}
+
+double parse_number(const std::string& cell, const std::string& where) {
+  std::size_t used = 0;
+  double v = 0;
+  try {
+    v = std::stod(cell, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != cell.size() || cell.empty()) throw CsvError(where + ": '" + cell + "' is not a number");
+  if (!std::isfinite(v)) throw CsvError(where + ": value must be finite, got " + cell);
+  return v;
+}
+
+// Reads the header and rows of a numeric CSV whose header must equal `expected`.
+std::vector<std::vector<double>> read_numeric(const std::filesystem::path& path,
+                                              const std::vector<std::string>& expected) {
+  std::ifstream in(path);
+  if (!in) throw CsvError("cannot open '" + path.string() + "'");
+  std::string line;
+  if (!std::getline(in, line)) throw CsvError("'" + path.string() + "' is empty");
+  const auto header = split(line);
+  if (header != expected)
+    throw CsvError("'" + path.string() + "': header must be '" + joined(expected) + "', got '" + joined(header) + "'");
+  std::vector<std::vector<double>> rows;
+  for (int number = 2; std::getline(in, line); ++number) {
+    if (line.empty() || line == "\r") continue;
+    const auto cells = split(line);
+    const std::string where = path.string() + " line " + std::to_string(number);
+    if (cells.size() != expected.size())
+      throw CsvError(where + ": expected " + std::to_string(expected.size()) + " columns, got " +
+                     std::to_string(cells.size()));
+    std::vector<double> row;
+    for (const auto& c : cells) row.push_back(parse_number(c, where));
+    rows.push_back(std::move(row));
+  }
+  return rows;
+}
+
+}  // namespace
+
+std::vector<AgentState> read_state_csv(const std::filesystem::path& path, int dimensions) {
+  std::vector<std::string> header = {"id", "qx", "qy"};
+  if (dimensions == 3) header.push_back("qz");
+  header.insert(header.end(), {"px", "py"});
+  if (dimensions == 3) header.push_back("pz");
+  const auto rows = read_numeric(path, header);
+  if (rows.empty()) throw CsvError("'" + path.string() + "' has no agents");
+  std::vector<AgentState> agents(rows.size());
+  std::vector<char> seen(rows.size(), 0);
+  for (const auto& row : rows) {
+    const double idv = row[0];
+    if (idv != std::floor(idv) || idv < 0 || idv >= static_cast<double>(rows.size()))
+      throw CsvError("'" + path.string() + "': ids must be 0.." + std::to_string(rows.size() - 1) + ", got " +
+                     std::to_string(idv));
+    const int id = static_cast<int>(idv);
+    if (seen[id]) throw CsvError("'" + path.string() + "': id " + std::to_string(id) + " appears twice");
+    seen[id] = 1;
+    AgentState& a = agents[id];
+    a.id = id;
+    for (int d = 0; d < dimensions; ++d) {
+      a.q[d] = row[1 + d];
+      a.p[d] = row[1 + dimensions + d];
+    }
+  }
+  return agents;
+}
+
+void write_state_csv(const std::filesystem::path& path, std::span<const AgentState> agents, int dimensions) {
+  std::unique_ptr<FILE, int (*)(FILE*)> f(std::fopen(path.c_str(), "w"), &std::fclose);
+  if (!f) throw CsvError("cannot write '" + path.string() + "'");
+  std::fputs(dimensions == 3 ? "id,qx,qy,qz,px,py,pz\n" : "id,qx,qy,px,py\n", f.get());
+  for (const AgentState& a : agents) {
+    std::fprintf(f.get(), "%d", a.id);
+    for (int d = 0; d < dimensions; ++d) std::fprintf(f.get(), ",%.17g", a.q[d]);
+    for (int d = 0; d < dimensions; ++d) std::fprintf(f.get(), ",%.17g", a.p[d]);
+    std::fputc('\n', f.get());
+  }
+}
+
+std::vector<target::Waypoint> read_target_csv(const std::filesystem::path& path, int dimensions) {
+  std::vector<std::string> header = {"t", "qx", "qy"};
+  if (dimensions == 3) header.push_back("qz");
+  std::vector<target::Waypoint> points;
+  for (const auto& row : read_numeric(path, header)) {
+    target::Waypoint w;
+    w.t = row[0];
+    for (int d = 0; d < dimensions; ++d) w.q[d] = row[1 + d];
+    points.push_back(w);
+  }
+  return points;
+}
+
+}  // namespace flocktrack::io

@@ -1,0 +1,11 @@
+# The `flocktrack` CLI (sim, run, report).
+add_executable(flocktrack
+  main.cpp
+  progress.cpp
+  sim_command.cpp
+  run_command.cpp
+  report_command.cpp
+)
+target_link_libraries(flocktrack PRIVATE flocktrack::world flocktrack::io flocktrack::options)
+target_compile_definitions(flocktrack PRIVATE
+  FLOCKTRACK_REPORT_SCRIPT="${PROJECT_SOURCE_DIR}/tools/report/flocktrack_report.py")

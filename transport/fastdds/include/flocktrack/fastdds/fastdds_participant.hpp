@@ -1,0 +1,49 @@
+// Fast DDS 2.9 backend of the transport interface. No Fast DDS header here:
+// the vendor types stay inside transport/fastdds/src.
+//
+// Discovery defaults (docs/discovery-fastdds.md has the measurements):
+//   * interface_address "127.0.0.1", multicast off, peers empty (local runs):
+//     one UDPv4 transport allow-listed to 127.0.0.1, no built-in transports
+//     (no SHM), no multicast locator anywhere. Each participant claims a
+//     unique participant index on this host with a lock file
+//     ($TMPDIR or /tmp/flocktrack-fastdds-d<domain>-p<index>.lock), listens on
+//     the RTPS well-known ports of that index, and announces itself by
+//     unicast to the well-known ports of indices 0..max_participants+7.
+//   * Container mode: interface_address "" (any) or an address, peers by name
+//     or address ("host" or "host:port"), multicast optional.
+//
+// Environment (all optional; the defaults are the measured best):
+//   FLOCKTRACK_FASTDDS_DISCOVERY_SERVER=ip:port[,ip:port]  use Fast DDS
+//       Discovery Server clients instead of SIMPLE discovery (the server is
+//       started by start_discovery_server() below or by hand).
+//   FLOCKTRACK_FASTDDS_TUNING=key=value,...  probe/bench knobs, see
+//       docs/discovery-fastdds.md (lease, announce, init_count, init_period_ms,
+//       rcvbuf, sndbuf, peer_slack, hb_ms, wlp, async).
+#pragma once
+
+#include <sys/types.h>
+
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "flocktrack/transport/participant.hpp"
+
+namespace flocktrack::transport {
+
+// The factory the backend select table calls (transport/select/backends.cpp.in).
+std::unique_ptr<Participant> create_fastdds_participant(const ParticipantConfig& config);
+
+namespace fastdds {
+
+// Starts /usr/bin/fast-discovery-server (fork/exec) with a UDPv4-only
+// transport bound to `address`:`port` (default loopback, no SHM, no
+// multicast). Returns the child's PID (> 0) or throws std::runtime_error.
+// Clients find it through FLOCKTRACK_FASTDDS_DISCOVERY_SERVER=address:port.
+pid_t start_discovery_server(const std::string& address = "127.0.0.1", std::uint16_t port = 11811);
+
+// SIGTERM, then SIGKILL after `grace_ms`; reaps the child. Safe on pid <= 0.
+void stop_discovery_server(pid_t pid, int grace_ms = 1000);
+
+}  // namespace fastdds
+}  // namespace flocktrack::transport

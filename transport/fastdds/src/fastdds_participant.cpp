@@ -1,0 +1,460 @@
+// Fast DDS 2.9 implementation of flocktrack::transport::Participant.
+#include "flocktrack/fastdds/fastdds_participant.hpp"
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/log/Log.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
+#include <fastdds/dds/publisher/qos/PublisherQos.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+#include <fastdds/dds/subscriber/qos/SubscriberQos.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+#include <fastdds/rtps/attributes/ServerAttributes.h>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastrtps/utils/IPLocator.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <map>
+#include <mutex>
+#include <sstream>
+#include <stdexcept>
+#include <vector>
+
+#include "fastdds_settings.hpp"
+#include "type_bindings.hpp"
+
+namespace flocktrack::transport {
+namespace fastdds_impl {
+namespace {
+
+namespace dds = eprosima::fastdds::dds;
+namespace rtps = eprosima::fastrtps::rtps;
+using eprosima::fastrtps::Duration_t;
+
+constexpr int kMaxInstances = 2048;  // DESIGN §6 trap: the default of 10 drops the 11th key
+
+Duration_t seconds(double s) {
+  const auto whole = static_cast<int32_t>(s);
+  return Duration_t(whole, static_cast<uint32_t>((s - whole) * 1e9));
+}
+Duration_t millis(int ms) { return seconds(ms / 1000.0); }
+
+rtps::Locator_t udp_locator(const std::string& address, std::uint16_t port) {
+  rtps::Locator_t l;
+  l.kind = LOCATOR_KIND_UDPv4;
+  rtps::IPLocator::setIPv4(l, address);
+  l.port = port;
+  return l;
+}
+
+// "host[:port]" -> (host, port or 0)
+std::pair<std::string, std::uint16_t> split_host_port(const std::string& s) {
+  const auto colon = s.rfind(':');
+  if (colon == std::string::npos) return {s, 0};
+  const std::string port = s.substr(colon + 1);
+  char* end = nullptr;
+  const long p = std::strtol(port.c_str(), &end, 10);
+  if (port.empty() || *end != '\0' || p <= 0 || p > 65535)
+    throw std::invalid_argument("bad DDS peer '" + s + "': port must be 1..65535");
+  return {s.substr(0, colon), static_cast<std::uint16_t>(p)};
+}
+
+bool is_loopback(const std::string& address) { return address.rfind("127.", 0) == 0; }
+
+template <class Q>
+void set_partition(Q& qos, const Partitions& partitions) {
+  qos.partition().clear();
+  for (const std::string& p : partitions) qos.partition().push_back(p.c_str());
+}
+
+}  // namespace
+
+class FastParticipant;
+
+// Owns the DomainParticipant; shared by the participant object and every
+// endpoint so the entities are deleted in a valid order whatever the
+// caller destroys first.
+class Core {
+ public:
+  Core(dds::DomainParticipant* dp, Tuning tuning, std::unique_ptr<IndexLease> lease)
+      : lease_(std::move(lease)), dp_(dp), tuning_(std::move(tuning)) {}
+  ~Core() {
+    dp_->delete_contained_entities();
+    dds::DomainParticipantFactory::get_instance()->delete_participant(dp_);
+  }
+
+  dds::DomainParticipant* dp() const { return dp_; }
+  const Tuning& tuning() const { return tuning_; }
+
+  template <Topic T>
+  dds::Topic* topic() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    auto it = topics_.find(T);
+    if (it != topics_.end()) return it->second;
+    dds::TypeSupport type(new typename Binding<T>::PubSub());
+    // No type objects are generated (no -typeobject), so nothing is
+    // auto-filled that could stop Cyclone DDS from matching.
+    if (type.register_type(dp_) != ReturnCode_t::RETCODE_OK)
+      throw std::runtime_error("fastdds: cannot register type " + type.get_type_name());
+    dds::Topic* t = dp_->create_topic(std::string(topic_name(T)), type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
+    if (t == nullptr) throw std::runtime_error("fastdds: cannot create topic " + std::string(topic_name(T)));
+    topics_[T] = t;
+    return t;
+  }
+
+  void attach(FastParticipant* owner) {
+    std::lock_guard<std::mutex> lock(owner_mutex_);
+    owner_ = owner;
+  }
+  void on_data();
+  void on_discovery();
+
+ private:
+  std::unique_ptr<IndexLease> lease_;  // participant index lock, released after the participant
+  dds::DomainParticipant* dp_;
+  Tuning tuning_;
+  std::mutex mutex_;
+  std::map<Topic, dds::Topic*> topics_;
+  std::mutex owner_mutex_;
+  FastParticipant* owner_ = nullptr;
+};
+
+// ---- QoS strictly from topic_qos(topic) ---------------------------------------
+
+template <class Q>
+void apply_common_qos(Q& q, const TopicQos& t) {
+  q.reliability().kind = t.reliable ? dds::RELIABLE_RELIABILITY_QOS : dds::BEST_EFFORT_RELIABILITY_QOS;
+  q.durability().kind = t.transient_local ? dds::TRANSIENT_LOCAL_DURABILITY_QOS : dds::VOLATILE_DURABILITY_QOS;
+  q.history().kind = dds::KEEP_LAST_HISTORY_QOS;
+  q.history().depth = t.depth;
+  // Keep-last depth per instance; generous instance limits on every endpoint.
+  q.resource_limits().max_instances = t.keyed ? kMaxInstances : 1;
+  q.resource_limits().max_samples_per_instance = t.depth;
+  q.resource_limits().max_samples = (t.keyed ? kMaxInstances : 1) * t.depth;
+  q.resource_limits().allocated_samples = t.keyed ? 4 * t.depth : t.depth;
+  q.resource_limits().extra_samples = 1;
+  q.data_sharing().off();  // no SHM segments (DESIGN §6: SHM trouble at n = 120)
+  q.endpoint().history_memory_policy = rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+}
+
+dds::DataWriterQos writer_qos(Topic topic, const Tuning& tuning) {
+  dds::DataWriterQos q = dds::DATAWRITER_QOS_DEFAULT;
+  const TopicQos t = topic_qos(topic);
+  apply_common_qos(q, t);
+  q.reliability().max_blocking_time = seconds(1.0);
+  q.publish_mode().kind = tuning.async ? dds::ASYNCHRONOUS_PUBLISH_MODE : dds::SYNCHRONOUS_PUBLISH_MODE;
+  if (tuning.hb_ms > 0) q.reliable_writer_qos().times.heartbeatPeriod = millis(tuning.hb_ms);
+  if (tuning.nack_ms > 0) q.reliable_writer_qos().times.nackResponseDelay = millis(tuning.nack_ms);
+  return q;
+}
+
+dds::DataReaderQos reader_qos(Topic topic, const Tuning& tuning) {
+  dds::DataReaderQos q = dds::DATAREADER_QOS_DEFAULT;
+  const TopicQos t = topic_qos(topic);
+  apply_common_qos(q, t);
+  if (tuning.hbresp_ms > 0) q.reliable_reader_qos().times.heartbeatResponseDelay = millis(tuning.hbresp_ms);
+  return q;
+}
+
+// ---- participant --------------------------------------------------------------
+
+class FastParticipant final : public Participant {
+ public:
+  explicit FastParticipant(std::shared_ptr<Core> core) : core_(std::move(core)) {
+    core_->attach(this);
+  }
+  ~FastParticipant() override { core_->attach(nullptr); }
+
+  std::string vendor() const override { return "fastdds"; }
+  void data_arrived() { notify_data(); }
+  void discovery_event() { notify_discovery_event(); }
+
+ protected:
+  std::unique_ptr<RawWriter> make_writer(Topic topic, const Partitions& partitions) override;
+  std::unique_ptr<RawReader> make_reader(Topic topic, const Partitions& partitions) override;
+
+ private:
+  std::shared_ptr<Core> core_;
+};
+
+void Core::on_data() {
+  std::lock_guard<std::mutex> lock(owner_mutex_);
+  if (owner_ != nullptr) owner_->data_arrived();
+}
+void Core::on_discovery() {
+  std::lock_guard<std::mutex> lock(owner_mutex_);
+  if (owner_ != nullptr) owner_->discovery_event();
+}
+
+// ---- endpoints ----------------------------------------------------------------
+
+template <Topic T>
+class FastWriter final : public RawWriter, private dds::DataWriterListener {
+ public:
+  using B = Binding<T>;
+
+  FastWriter(std::shared_ptr<Core> core, const Partitions& partitions) : core_(std::move(core)) {
+    dds::PublisherQos pq = dds::PUBLISHER_QOS_DEFAULT;
+    set_partition(pq, partitions);
+    publisher_ = core_->dp()->create_publisher(pq);
+    if (publisher_ == nullptr) throw std::runtime_error("fastdds: cannot create publisher");
+    writer_ = publisher_->create_datawriter(core_->topic<T>(), writer_qos(T, core_->tuning()), this,
+                                            dds::StatusMask::publication_matched());
+    if (writer_ == nullptr) {
+      core_->dp()->delete_publisher(publisher_);
+      throw std::runtime_error("fastdds: cannot create writer on " + std::string(topic_name(T)));
+    }
+  }
+  ~FastWriter() override {
+    writer_->set_listener(nullptr);
+    publisher_->delete_datawriter(writer_);
+    core_->dp()->delete_publisher(publisher_);
+  }
+
+  void write(const void* sample) override {
+    to_dds(*static_cast<const typename B::Msg*>(sample), buffer_);
+    if (!writer_->write(&buffer_))
+      throw std::runtime_error("fastdds: write on " + std::string(topic_name(T)) + " failed");
+  }
+
+  void set_partitions(const Partitions& partitions) override {
+    dds::PublisherQos pq = publisher_->get_qos();
+    set_partition(pq, partitions);
+    if (publisher_->set_qos(pq) != ReturnCode_t::RETCODE_OK)
+      throw std::runtime_error("fastdds: cannot change partitions of a " + std::string(topic_name(T)) + " writer");
+  }
+
+  int matched_readers() const override { return matched_.load(std::memory_order_relaxed); }
+
+ private:
+  void on_publication_matched(dds::DataWriter*, const dds::PublicationMatchedStatus& info) override {
+    matched_.store(info.current_count, std::memory_order_relaxed);
+    core_->on_discovery();
+  }
+
+  std::shared_ptr<Core> core_;
+  dds::Publisher* publisher_ = nullptr;
+  dds::DataWriter* writer_ = nullptr;
+  typename B::Dds buffer_;
+  std::atomic<int> matched_{0};
+};
+
+template <Topic T>
+class FastReader final : public RawReader, private dds::DataReaderListener {
+ public:
+  using B = Binding<T>;
+
+  FastReader(std::shared_ptr<Core> core, const Partitions& partitions) : core_(std::move(core)) {
+    dds::SubscriberQos sq = dds::SUBSCRIBER_QOS_DEFAULT;
+    set_partition(sq, partitions);
+    subscriber_ = core_->dp()->create_subscriber(sq);
+    if (subscriber_ == nullptr) throw std::runtime_error("fastdds: cannot create subscriber");
+    reader_ = subscriber_->create_datareader(
+        core_->topic<T>(), reader_qos(T, core_->tuning()), this,
+        dds::StatusMask::data_available() << dds::StatusMask::subscription_matched());
+    if (reader_ == nullptr) {
+      core_->dp()->delete_subscriber(subscriber_);
+      throw std::runtime_error("fastdds: cannot create reader on " + std::string(topic_name(T)));
+    }
+  }
+  ~FastReader() override {
+    reader_->set_listener(nullptr);
+    subscriber_->delete_datareader(reader_);
+    core_->dp()->delete_subscriber(subscriber_);
+  }
+
+  std::size_t take(void* out) override {
+    auto& vec = *static_cast<std::vector<typename B::Msg>*>(out);
+    std::size_t n = 0;
+    dds::SampleInfo info;
+    while (reader_->take_next_sample(&buffer_, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;  // dispose / unregister notifications
+      vec.emplace_back();
+      from_dds(buffer_, vec.back());
+      ++n;
+    }
+    return n;
+  }
+
+  void set_partitions(const Partitions& partitions) override {
+    dds::SubscriberQos sq = subscriber_->get_qos();
+    set_partition(sq, partitions);
+    if (subscriber_->set_qos(sq) != ReturnCode_t::RETCODE_OK)
+      throw std::runtime_error("fastdds: cannot change partitions of a " + std::string(topic_name(T)) + " reader");
+  }
+
+  int matched_writers() const override { return matched_.load(std::memory_order_relaxed); }
+
+ private:
+  void on_data_available(dds::DataReader*) override { core_->on_data(); }
+  void on_subscription_matched(dds::DataReader*, const dds::SubscriptionMatchedStatus& info) override {
+    matched_.store(info.current_count, std::memory_order_relaxed);
+    core_->on_discovery();
+  }
+
+  std::shared_ptr<Core> core_;
+  dds::Subscriber* subscriber_ = nullptr;
+  dds::DataReader* reader_ = nullptr;
+  typename B::Dds buffer_;
+  std::atomic<int> matched_{0};
+};
+
+template <template <Topic> class E, class Base>
+std::unique_ptr<Base> make_endpoint(Topic topic, const std::shared_ptr<Core>& core, const Partitions& partitions) {
+  switch (topic) {
+    case Topic::Join: return std::make_unique<E<Topic::Join>>(core, partitions);
+    case Topic::Assignment: return std::make_unique<E<Topic::Assignment>>(core, partitions);
+    case Topic::Config: return std::make_unique<E<Topic::Config>>(core, partitions);
+    case Topic::Status: return std::make_unique<E<Topic::Status>>(core, partitions);
+    case Topic::Body: return std::make_unique<E<Topic::Body>>(core, partitions);
+    case Topic::State: return std::make_unique<E<Topic::State>>(core, partitions);
+    case Topic::Control: return std::make_unique<E<Topic::Control>>(core, partitions);
+  }
+  throw std::invalid_argument("fastdds: unknown topic " + std::to_string(static_cast<int>(topic)));
+}
+
+std::unique_ptr<RawWriter> FastParticipant::make_writer(Topic topic, const Partitions& partitions) {
+  return make_endpoint<FastWriter, RawWriter>(topic, core_, partitions);
+}
+std::unique_ptr<RawReader> FastParticipant::make_reader(Topic topic, const Partitions& partitions) {
+  return make_endpoint<FastReader, RawReader>(topic, core_, partitions);
+}
+
+// ---- participant QoS: the network plan ------------------------------------------
+
+std::vector<std::string> discovery_servers_from_environment() {
+  std::vector<std::string> out;
+  if (const char* v = std::getenv("FLOCKTRACK_FASTDDS_DISCOVERY_SERVER")) {
+    std::stringstream list(v);
+    for (std::string s; std::getline(list, s, ',');)
+      if (!s.empty()) out.push_back(s);
+  }
+  return out;
+}
+
+dds::DomainParticipantQos participant_qos(const ParticipantConfig& config, const Tuning& tuning, int index,
+                                          const std::vector<std::string>& servers) {
+  dds::DomainParticipantQos pq = dds::PARTICIPANT_QOS_DEFAULT;
+  pq.name(config.name.empty() ? "flocktrack" : config.name);
+
+  // Transport: one UDPv4 transport, allow-listed to the interface; no SHM.
+  const std::string iface = config.interface_address.empty() ? "" : resolve_ipv4(config.interface_address);
+  auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
+  if (!iface.empty()) udp->interfaceWhiteList.push_back(iface);
+  if (tuning.rcvbuf > 0) udp->receiveBufferSize = static_cast<uint32_t>(tuning.rcvbuf);
+  if (tuning.sndbuf > 0) udp->sendBufferSize = static_cast<uint32_t>(tuning.sndbuf);
+  pq.transport().use_builtin_transports = false;
+  pq.transport().user_transports.clear();
+  pq.transport().user_transports.push_back(udp);
+
+  auto& wire = pq.wire_protocol();
+  auto& builtin = wire.builtin;
+  const std::string bind = iface.empty() ? "0.0.0.0" : iface;
+  const int domain = config.domain_id;
+  if (index >= 0) {
+    wire.participant_id = index;
+    builtin.metatrafficUnicastLocatorList.clear();
+    builtin.metatrafficUnicastLocatorList.push_back(udp_locator(bind, metatraffic_unicast_port(domain, index)));
+    wire.default_unicast_locator_list.clear();
+    wire.default_unicast_locator_list.push_back(udp_locator(bind, user_unicast_port(domain, index)));
+  }
+  builtin.metatrafficMulticastLocatorList.clear();
+  if (config.multicast)
+    builtin.metatrafficMulticastLocatorList.push_back(udp_locator("239.255.0.1", metatraffic_multicast_port(domain)));
+  builtin.avoid_builtin_multicast = true;
+  builtin.use_WriterLivelinessProtocol = tuning.wlp;
+  builtin.mutation_tries = 400;
+
+  auto& disc = builtin.discovery_config;
+  disc.leaseDuration = seconds(tuning.lease_s);
+  disc.leaseDuration_announcementperiod = seconds(tuning.announce_s);
+  disc.initial_announcements.count = static_cast<uint32_t>(tuning.init_count);
+  disc.initial_announcements.period = millis(tuning.init_period_ms);
+
+  if (!servers.empty()) {
+    disc.discoveryProtocol = rtps::DiscoveryProtocol_t::CLIENT;
+    disc.discoveryServer_client_syncperiod = millis(tuning.ds_sync_ms);
+    int server_id = 0;
+    for (const std::string& s : servers) {
+      auto [host, port] = split_host_port(s);
+      eprosima::fastdds::rtps::RemoteServerAttributes server;
+      eprosima::fastdds::rtps::get_server_client_default_guidPrefix(server_id++, server.guidPrefix);
+      server.metatrafficUnicastLocatorList.push_back(udp_locator(resolve_ipv4(host), port == 0 ? 11811 : port));
+      disc.m_DiscoveryServers.push_back(server);
+    }
+    return pq;
+  }
+
+  disc.discoveryProtocol = rtps::DiscoveryProtocol_t::SIMPLE;
+  // Unicast initial peers: the well-known metatraffic ports of every
+  // participant index a host can hold.
+  builtin.initialPeersList.clear();
+  const int local_span = config.max_participants + tuning.peer_slack;
+  auto add_host = [&](const std::string& address, std::uint16_t port, int span) {
+    if (port != 0) {
+      builtin.initialPeersList.push_back(udp_locator(address, port));
+      return;
+    }
+    for (int i = 0; i < span; ++i)
+      builtin.initialPeersList.push_back(udp_locator(address, metatraffic_unicast_port(domain, i)));
+  };
+  if (config.peers.empty()) {
+    add_host(iface.empty() ? "127.0.0.1" : iface, 0, local_span);
+  } else {
+    for (const std::string& peer : config.peers) {
+      auto [host, port] = split_host_port(peer);
+      const std::string address = resolve_ipv4(host);
+      // A named remote host runs a handful of participants; this host or a
+      // loopback address may run the whole flock.
+      add_host(address, port, (is_loopback(address) || address == iface) ? local_span : 4);
+    }
+  }
+  if (config.multicast) builtin.initialPeersList.push_back(udp_locator("239.255.0.1", metatraffic_multicast_port(domain)));
+  return pq;
+}
+
+}  // namespace fastdds_impl
+
+std::unique_ptr<Participant> create_fastdds_participant(const ParticipantConfig& config) {
+  using namespace fastdds_impl;
+  static std::once_flag log_once;
+  std::call_once(log_once, [] { dds::Log::SetVerbosity(dds::Log::Kind::Error); });
+
+  const Tuning tuning = Tuning::from_environment();
+  const std::vector<std::string> servers = discovery_servers_from_environment();
+  if (config.domain_id < 0 || config.domain_id > 232)
+    throw std::invalid_argument("fastdds: domain id must be 0..232, got " + std::to_string(config.domain_id));
+
+  // Participant index: claimed per host so that the unicast ports are the
+  // well-known ones the peers announce to.
+  auto lease = std::make_unique<IndexLease>();
+  int index = -1;
+  if (tuning.lock_ids) {
+    const std::string bind = config.interface_address.empty() ? "" : resolve_ipv4(config.interface_address);
+    const int limit = config.max_participants + tuning.peer_slack;
+    index = lease->claim(config.domain_id, limit, bind, tuning.id_dir);
+    if (index < 0)
+      throw std::runtime_error("fastdds: no free participant index in 0.." + std::to_string(limit - 1) +
+                               " on domain " + std::to_string(config.domain_id) +
+                               " (raise max_participants or free the ports)");
+  }
+
+  dds::DomainParticipantQos pq = participant_qos(config, tuning, index, servers);
+  dds::DomainParticipant* dp = dds::DomainParticipantFactory::get_instance()->create_participant(
+      static_cast<dds::DomainId_t>(config.domain_id), pq, nullptr, dds::StatusMask::none());
+  if (dp == nullptr)
+    throw std::runtime_error("fastdds: cannot create participant on domain " + std::to_string(config.domain_id));
+  auto core = std::make_shared<Core>(dp, tuning, std::move(lease));
+  return std::make_unique<FastParticipant>(std::move(core));
+}
+
+}  // namespace flocktrack::transport

@@ -1,0 +1,72 @@
+// How a flocktrack Fast DDS participant is configured: the network plan
+// (interfaces, locators, peers, participant index) and the tuning knobs.
+// Kept free of Fast DDS headers so it can be unit-tested and printed.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "flocktrack/transport/participant.hpp"
+
+namespace flocktrack::transport::fastdds_impl {
+
+// Knobs, parsed from FLOCKTRACK_FASTDDS_TUNING="key=value,...". Defaults are
+// the measured best (docs/discovery-fastdds.md).
+struct Tuning {
+  double lease_s = 30.0;           // participant lease duration
+  double announce_s = 2.0;         // periodic participant announcement
+  int init_count = 5;              // initial announcements ...
+  int init_period_ms = 200;        // ... and their period
+  int rcvbuf = 0;                  // UDP socket buffers, 0 = OS default
+  int sndbuf = 0;
+  int peer_slack = 8;              // extra participant indices probed beyond max_participants
+  int hb_ms = 100;                 // reliable data-writer heartbeat period
+  int nack_ms = 0;                 // writer nack response delay (Fast DDS default 5)
+  int hbresp_ms = 0;               // reader heartbeat response delay (Fast DDS default 5)
+  bool wlp = false;                // writer liveliness protocol endpoints
+  bool async = false;              // asynchronous publish mode
+  bool lock_ids = true;            // claim participant indices with lock files
+  int ds_sync_ms = 250;            // discovery-server client sync period
+  std::string id_dir;              // lock file directory, default $TMPDIR or /tmp
+
+  static Tuning from_environment();  // throws std::invalid_argument on a bad knob
+  std::string describe() const;
+};
+
+struct Endpoint {
+  std::string address;  // dotted IPv4
+  std::uint16_t port = 0;
+};
+
+// Well-known RTPS ports (spec defaults: PB 7400, DG 250, PG 2, d0 0, d1 10, d3 11).
+inline std::uint16_t metatraffic_unicast_port(int domain, int index) {
+  return static_cast<std::uint16_t>(7400 + 250 * domain + 10 + 2 * index);
+}
+inline std::uint16_t user_unicast_port(int domain, int index) {
+  return static_cast<std::uint16_t>(7400 + 250 * domain + 11 + 2 * index);
+}
+inline std::uint16_t metatraffic_multicast_port(int domain) { return static_cast<std::uint16_t>(7400 + 250 * domain); }
+
+// Resolves "host" or "host:port" (IPv4) -> dotted address; throws std::invalid_argument.
+std::string resolve_ipv4(const std::string& host);
+
+// A participant index claimed on this host: the lock file stays locked for
+// the lifetime of the object (and of the process, if it dies).
+class IndexLease {
+ public:
+  IndexLease() = default;
+  IndexLease(const IndexLease&) = delete;
+  IndexLease& operator=(const IndexLease&) = delete;
+  ~IndexLease();
+  // Claims the lowest free index in [0, limit) whose two unicast ports are
+  // free on `bind_address`. Returns -1 when none is free.
+  int claim(int domain, int limit, const std::string& bind_address, const std::string& dir);
+  int index() const { return index_; }
+
+ private:
+  int fd_ = -1;
+  int index_ = -1;
+};
+
+}  // namespace flocktrack::transport::fastdds_impl
