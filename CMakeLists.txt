@@ -28,6 +28,9 @@ find_package(Protobuf REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(Threads REQUIRED)
 
+# Every program in one folder, so the launcher finds its siblings.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
 enable_testing()
 
 add_subdirectory(common)
@@ -39,4 +42,7 @@ add_subdirectory(world)
 add_subdirectory(agent)
 add_subdirectory(tools)
 add_subdirectory(bench)
-add_subdirectory(tests)
+option(FLOCKTRACK_BUILD_TESTS "Build the tests" ON)
+if(FLOCKTRACK_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()

@@ -49,8 +49,6 @@ x-flocktrack-service: &flocktrack-service
   networks:
     - flock
   stop_grace_period: 30s
-  ulimits:
-    nofile: 65536
 
 services:
   world:

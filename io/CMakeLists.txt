@@ -5,6 +5,7 @@ add_library(flocktrack_io
   src/json.cpp
   src/run_recorder.cpp
   src/cli.cpp
+  src/stop_signal.cpp
 )
 add_library(flocktrack::io ALIAS flocktrack_io)
 target_include_directories(flocktrack_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

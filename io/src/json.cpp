@@ -68,3 +68,14 @@ std::string JsonObject::dump(int indent) const {
 }
 
 }  // namespace flocktrack::io
+
+namespace flocktrack::io {
+
+std::string JsonObject::compact() const {
+  std::string out = "{";
+  for (std::size_t i = 0; i < fields_.size(); ++i)
+    out += (i ? ", " : "") + quote(fields_[i].first) + ": " + fields_[i].second;
+  return out + "}";
+}
+
+}  // namespace flocktrack::io

@@ -1,10 +1,249 @@
+// `flocktrack run`: the launcher. Starts flocktrack-world and N
+// flocktrack-agent processes natively, shows progress, forwards Ctrl-C and
+// cleans up every child by PID.
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstring>
+#include <filesystem>
 #include <iostream>
+#include <sstream>
+#include <thread>
+#include <vector>
 
 #include "commands.hpp"
+#include "flocktrack/io/cli.hpp"
+#include "flocktrack/io/scenario.hpp"
+#include "flocktrack/io/stop_signal.hpp"
+#include "flocktrack/transport/backend.hpp"
+#include "progress.hpp"
+
+extern char** environ;
 
 namespace flocktrack::cli {
-int run_command(int, const char* const*, const char*) {
-  std::cerr << "flocktrack run: not built yet\n";
-  return 1;
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+struct Child {
+  pid_t pid = -1;
+  std::string name;
+  int exit_code = -1;  // -1 while running
+};
+
+// Spawns `argv` with stdout to `stdout_fd` (or the log) and stderr to the log file.
+pid_t spawn(const std::vector<std::string>& argv, const fs::path& log, int stdout_fd) {
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  if (stdout_fd >= 0) posix_spawn_file_actions_adddup2(&actions, stdout_fd, STDOUT_FILENO);
+  else posix_spawn_file_actions_adddup2(&actions, STDERR_FILENO, STDOUT_FILENO);
+  posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
+  std::vector<char*> args;
+  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  pid_t pid = -1;
+  const int rc = posix_spawn(&pid, argv[0].c_str(), &actions, nullptr, args.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (rc != 0) throw std::runtime_error("cannot start " + argv[0] + ": " + std::strerror(rc));
+  return pid;
 }
+
+void reap(std::vector<Child>& children) {
+  for (Child& c : children) {
+    if (c.exit_code >= 0) continue;
+    int status = 0;
+    if (waitpid(c.pid, &status, WNOHANG) == c.pid)
+      c.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  }
+}
+
+int running(const std::vector<Child>& children) {
+  int n = 0;
+  for (const Child& c : children) n += c.exit_code < 0;
+  return n;
+}
+
+// SIGTERM, then SIGKILL after `grace`, to every child still running.
+void stop_all(std::vector<Child>& children, std::chrono::milliseconds grace) {
+  for (const Child& c : children)
+    if (c.exit_code < 0) kill(c.pid, SIGTERM);
+  const auto until = Clock::now() + grace;
+  while (running(children) > 0 && Clock::now() < until) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    reap(children);
+  }
+  for (Child& c : children)
+    if (c.exit_code < 0) {
+      kill(c.pid, SIGKILL);
+      int status = 0;
+      waitpid(c.pid, &status, 0);
+      c.exit_code = 128 + SIGKILL;
+    }
+}
+
+fs::path sibling(const char* name) {
+  std::error_code ec;
+  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+  return (ec ? fs::path(".") : self.parent_path()) / name;
+}
+
+}  // namespace
+
+int run_command(int argc, const char* const* argv, const char*) {
+  io::CommandLine cl("flocktrack run",
+                     "Runs a scenario distributed: one flocktrack-world process and one flocktrack-agent process\n"
+                     "per agent, exchanging samples over DDS on this machine (loopback only). Writes the world's\n"
+                     "outputs to --out and every process's log to --out/logs.");
+  std::string backends;
+  for (const auto& b : transport::built_backends()) backends += (backends.empty() ? "" : " | ") + b;
+  cl.option("scenario", "FILE", "scenario file (protobuf text, e.g. scenarios/sine.pbtxt)")
+      .option("law", "LAW", "nocom, single or multi", "multi")
+      .option("agents", "N", "number of agent processes (default: the scenario's n)")
+      .option("steps", "K", "stop after K steps (default: the scenario's duration)")
+      .option("out", "DIR", "output folder (default: out/run-<scenario>-<law>)")
+      .option("dds", "VENDOR", "DDS backend of world and agents: " + backends, transport::default_backend())
+      .option("agent-dds", "LIST", "comma-separated vendors the agents cycle through (mixed-vendor run), e.g. "
+                                   "fastdds,cyclonedds; default: --dds")
+      .option("domain", "D", "DDS domain id (default: derived from this process id, so runs do not collide)")
+      .option("join-timeout", "SECONDS", "how long the world waits for all agents", "120")
+      .option("agent-timeout", "SECONDS", "drop an agent whose control is this late", "5")
+      .option("stagger-ms", "MS", "pause between agent starts", "10")
+      .option("snapshot-every", "K", "write every agent's state every K steps", "50");
+
+  io::Scenario scenario;
+  std::string law, out_dir, dds;
+  std::vector<std::string> agent_dds;
+  int agents = 0, domain = 0, stagger_ms = 10;
+  std::vector<std::string> world_args;
+  try {
+    if (!cl.parse(argc, argv)) return 0;
+    scenario = io::load_scenario_file(cl.get("scenario"));
+    law = cl.get("law");
+    if (!parse_law(law)) throw io::UsageError("--law must be nocom, single or multi, got '" + law + "'");
+    agents = static_cast<int>(cl.get_int_optional("agents", 1, 10000).value_or(scenario.agents));
+    dds = cl.get("dds");
+    const auto built = transport::built_backends();
+    auto check_vendor = [&](const std::string& v) {
+      if (std::find(built.begin(), built.end(), v) == built.end())
+        throw io::UsageError("DDS vendor '" + v + "' is not built into this flocktrack (built: " + backends + ")");
+    };
+    check_vendor(dds);
+    std::stringstream list(cl.get_optional("agent-dds").value_or(dds));
+    for (std::string v; std::getline(list, v, ',');) {
+      check_vendor(v);
+      agent_dds.push_back(v);
+    }
+    domain = static_cast<int>(cl.get_int_optional("domain", 0, 232).value_or(1 + getpid() % 200));
+    stagger_ms = static_cast<int>(cl.get_int("stagger-ms", 0, 10000));
+    out_dir = cl.get_optional("out").value_or("out/run-" + scenario.name + "-" + law);
+    world_args = {sibling("flocktrack-world").string(), "--scenario", cl.get("scenario"), "--law", law,
+                  "--agents", std::to_string(agents), "--out", out_dir, "--dds", dds, "--domain",
+                  std::to_string(domain), "--max-participants", std::to_string(agents + 10), "--join-timeout",
+                  cl.get("join-timeout"), "--agent-timeout", cl.get("agent-timeout"), "--snapshot-every",
+                  cl.get("snapshot-every"), "--progress"};
+    if (auto k = cl.get_int_optional("steps", 1, scenario.steps)) {
+      world_args.insert(world_args.end(), {"--steps", std::to_string(*k)});
+      scenario.steps = static_cast<int>(*k);
+    }
+    for (const char* exe : {"flocktrack-world", "flocktrack-agent"})
+      if (!fs::exists(sibling(exe))) throw io::UsageError(std::string(exe) + " not found beside flocktrack");
+  } catch (const std::exception& e) {
+    std::cerr << "flocktrack run: " << e.what() << "\n";
+    return 2;
+  }
+
+  const fs::path logs = fs::path(out_dir) / "logs";
+  std::error_code ec;
+  fs::create_directories(logs, ec);
+  if (ec) {
+    std::cerr << "flocktrack run: cannot create " << logs << ": " << ec.message() << "\n";
+    return 2;
+  }
+  const auto& stop = io::install_stop_handler();
+  std::vector<Child> children;
+  int world_out[2];
+  if (pipe(world_out) != 0) {
+    std::cerr << "flocktrack run: pipe: " << std::strerror(errno) << "\n";
+    return 1;
+  }
+  fcntl(world_out[0], F_SETFD, FD_CLOEXEC);
+  const auto start = Clock::now();
+  std::cerr << "flocktrack run: " << agents << " agents, " << law << ", " << dds << " on domain " << domain
+            << ", logs in " << logs.string() << "\n";
+  try {
+    children.push_back({spawn(world_args, logs / "world.log", world_out[1]), "world"});
+    close(world_out[1]);
+    for (int i = 0; i < agents && !stop.load(); ++i) {
+      const std::string vendor = agent_dds[i % agent_dds.size()];
+      const std::vector<std::string> args = {sibling("flocktrack-agent").string(), "--dds", vendor, "--domain",
+                                             std::to_string(domain), "--max-participants", std::to_string(agents + 10),
+                                             "--join-timeout", cl.get("join-timeout")};
+      children.push_back({spawn(args, logs / ("agent-" + std::to_string(i) + ".log"), -1), "agent " + std::to_string(i)});
+      if (stagger_ms > 0) std::this_thread::sleep_for(std::chrono::milliseconds(stagger_ms));
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "flocktrack run: " << e.what() << "\n";
+    stop_all(children, std::chrono::milliseconds(2000));
+    return 1;
+  }
+
+  // Follow the world's progress lines until it exits.
+  Progress progress(scenario.steps);
+  std::string buffer;
+  int alive = agents;
+  bool interrupted = false;
+  while (children[0].exit_code < 0) {
+    if (stop.load() && !interrupted) {
+      interrupted = true;
+      std::cerr << "\nflocktrack run: interrupted, stopping " << running(children) << " processes\n";
+      stop_all(children, std::chrono::milliseconds(3000));
+      break;
+    }
+    pollfd pfd{world_out[0], POLLIN, 0};
+    if (poll(&pfd, 1, 200) > 0) {
+      char chunk[4096];
+      const ssize_t got = read(world_out[0], chunk, sizeof chunk);
+      if (got > 0) buffer.append(chunk, static_cast<std::size_t>(got));
+      for (std::size_t nl; (nl = buffer.find('\n')) != std::string::npos; buffer.erase(0, nl + 1)) {
+        std::istringstream line(buffer.substr(0, nl));
+        std::string word;
+        int step = 0, total = 0;
+        if (line >> word >> step >> total >> alive && word == "progress")
+          progress.update(step, "agents alive " + std::to_string(alive));
+      }
+    }
+    reap(children);
+  }
+  progress.finish();
+  close(world_out[0]);
+  // Agents leave on the world's last status; give them a moment, then make sure.
+  const auto until = Clock::now() + std::chrono::seconds(5);
+  while (running(children) > 0 && Clock::now() < until) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    reap(children);
+  }
+  stop_all(children, std::chrono::milliseconds(3000));
+
+  const double wall = std::chrono::duration<double>(Clock::now() - start).count();
+  const int world_code = children[0].exit_code;
+  int failed_agents = 0;
+  for (std::size_t i = 1; i < children.size(); ++i) failed_agents += children[i].exit_code != 0;
+  if (interrupted) return 130;
+  if (world_code != 0) {
+    std::cerr << "flocktrack run: the world failed (exit " << world_code << "); see " << (logs / "world.log").string()
+              << "\n";
+    return 1;
+  }
+  std::cout << "flocktrack run: completed in " << wall << " s -> " << out_dir << " (" << failed_agents
+            << " agent processes exited non-zero)\n";
+  return 0;
+}
+
 }  // namespace flocktrack::cli

@@ -30,6 +30,8 @@ std::string server_xml(const std::string& address, std::uint16_t port) {
       <transport_descriptor>
         <transport_id>flocktrack_udp</transport_id>
         <type>UDPv4</type>
+        <sendBufferSize>4194304</sendBufferSize>
+        <receiveBufferSize>4194304</receiveBufferSize>
         <interfaceWhiteList><address>)" + a + R"(</address></interfaceWhiteList>
       </transport_descriptor>
     </transport_descriptors>

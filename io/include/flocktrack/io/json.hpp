@@ -23,6 +23,7 @@ class JsonObject {
   // set_raw of every field of other, in its order.
   JsonObject& merge(const JsonObject& other);
   std::string dump(int indent = 2) const;
+  std::string compact() const;  // one line, for nesting with raw()
 
   static std::string quote(const std::string& s);
   static std::string format_number(double v);

@@ -1,0 +1,51 @@
+// flocktrack-agent: one sensor of the flock. Needs no id: the world assigns
+// one on joining, so identical containers or processes work.
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <iostream>
+
+#include "flocktrack/agent/agent_node.hpp"
+#include "flocktrack/io/cli.hpp"
+#include "flocktrack/io/stop_signal.hpp"
+#include "flocktrack/transport/backend.hpp"
+
+int main(int argc, char** argv) {
+  using namespace flocktrack;
+  io::CommandLine cl("flocktrack-agent",
+                     "One sensor of a flocktrack run: joins the world on the DDS domain, gets its id and state,\n"
+                     "exchanges states with the agents in range and sends its control every step.\n"
+                     "Network (env): FLOCKTRACK_DDS_INTERFACE, FLOCKTRACK_DDS_PEERS, FLOCKTRACK_DDS_MULTICAST;\n"
+                     "vendor: --dds or FLOCKTRACK_DDS.");
+  cl.option("dds", "VENDOR", "DDS backend: " + [] {
+      std::string s;
+      for (const auto& b : transport::built_backends()) s += (s.empty() ? "" : " | ") + b;
+      return s;
+    }(), transport::default_backend())
+      .option("domain", "D", "DDS domain id", "0")
+      .option("max-participants", "N", "participants the run may have (sizes discovery)", "130")
+      .option("join-timeout", "SECONDS", "wait this long for the world and an id", "120")
+      .option("neighbour-timeout", "SECONDS", "wait this long for neighbour states each step", "2")
+      .option("log-level", "LEVEL", "trace, debug, info, warn, error", "warn");
+  agent::AgentOptions options;
+  std::unique_ptr<transport::Participant> participant;
+  try {
+    if (!cl.parse(argc - 1, argv + 1)) return 0;
+    spdlog::set_level(spdlog::level::from_str(cl.get("log-level")));
+    options.join_timeout = std::chrono::milliseconds(cl.get_int("join-timeout", 1, 86400) * 1000);
+    options.body_timeout = options.join_timeout;
+    options.neighbour_timeout =
+        std::chrono::milliseconds(static_cast<long long>(cl.get_double("neighbour-timeout") * 1000));
+    const int domain = static_cast<int>(cl.get_int("domain", 0, 232));
+    const int max_participants = static_cast<int>(cl.get_int("max-participants", 2, 10000));
+    const auto config = transport::ParticipantConfig::from_environment(
+        domain, "agent-" + std::to_string(getpid()), max_participants);
+    participant = transport::create_participant(cl.get("dds"), config);
+  } catch (const std::exception& e) {
+    std::cerr << "flocktrack-agent: " << e.what() << "\n";
+    return 2;
+  }
+  const auto& stop = io::install_stop_handler();
+  agent::AgentNode node(*participant, options);
+  return node.run(stop);
+}

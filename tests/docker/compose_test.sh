@@ -1,0 +1,185 @@
+#!/usr/bin/env bash
+# End-to-end docker test: a private dockerd, a locally built debian:bookworm
+# base, the project image from docker/Dockerfile as it is, and a
+# docker-compose run of one world and N agents over the compose bridge.
+#
+#   tests/docker/compose_test.sh [WORK_DIR]
+#
+# Needs root and the packages of scripts/setup-docker.sh (docker.io,
+# docker-compose, debootstrap); installs nothing. Without them it prints SKIP
+# and exits 77.
+#
+# WORK_DIR (default build/docker-test) keeps the engine's data root, so the
+# image layers and build cache survive between runs. The base image tarball
+# is cached in FLOCKTRACK_DOCKER_CACHE (default ~/.cache/flocktrack), so
+# debootstrap runs once per machine.
+#
+# Knobs: FT_TEST_AGENTS (10), FT_TEST_STEPS (200), FT_TEST_SCENARIO (sine),
+# FT_TEST_LAW (multi), FT_TEST_DDS (fastdds), FT_TEST_KEEP=1 keeps the
+# results folder, FLOCKTRACK_DOCKER_CLEAN=1 deletes the data root at the end.
+# Time limits (seconds): FT_TEST_DEBOOTSTRAP_TIMEOUT (900),
+# FT_TEST_BUILD_TIMEOUT (3000), FT_TEST_RUN_TIMEOUT (900).
+set -euo pipefail
+
+HERE=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
+SRC=$(cd "$HERE/../.." && pwd)
+WORK=$(realpath -m "${1:-$SRC/build/docker-test}")
+CACHE=${FLOCKTRACK_DOCKER_CACHE:-${HOME:-/root}/.cache/flocktrack}
+
+AGENTS=${FT_TEST_AGENTS:-10}
+STEPS=${FT_TEST_STEPS:-200}
+SCENARIO=${FT_TEST_SCENARIO:-sine}
+LAW=${FT_TEST_LAW:-multi}
+VENDOR=${FT_TEST_DDS:-fastdds}
+T_DEBOOTSTRAP=${FT_TEST_DEBOOTSTRAP_TIMEOUT:-900}
+T_BUILD=${FT_TEST_BUILD_TIMEOUT:-3000}
+T_RUN=${FT_TEST_RUN_TIMEOUT:-900}
+IMAGE=flocktrack:test
+BASE=debian:bookworm
+BASE_TAR=$CACHE/debian-bookworm-minbase.tar
+PROJECT=flocktracktest
+MIRROR=http://deb.debian.org/debian
+
+skip() { echo "SKIP: $*"; exit 77; }
+
+# ------------------------------------------------------------ prerequisites
+[ "$(id -u)" -eq 0 ] || skip "needs root to start its own dockerd"
+command -v dockerd >/dev/null || skip "dockerd not installed (run scripts/setup-docker.sh)"
+command -v docker-compose >/dev/null || skip "docker-compose not installed (run scripts/setup-docker.sh)"
+# Debian's client matches Debian's engine; a newer docker CLI elsewhere on
+# PATH may want buildx.
+if [ -x /usr/bin/docker ]; then DOCKER=/usr/bin/docker; else DOCKER=$(command -v docker || true); fi
+[ -n "$DOCKER" ] || skip "docker client not installed (run scripts/setup-docker.sh)"
+command -v ip >/dev/null || skip "ip (iproute2) not installed"
+command -v python3 >/dev/null || skip "python3 not installed"
+export DOCKER DOCKER_BUILDKIT=0 COMPOSE_DOCKER_CLI_BUILD=0
+
+# shellcheck source=engine.sh
+source "$HERE/engine.sh"
+
+mkdir -p "$WORK" "$CACHE"
+exec 9>"$WORK/lock"
+flock -w 600 9 || { echo "FAIL: another docker test holds $WORK/lock"; exit 1; }
+
+RESULTS=
+COMPOSE_UP=0
+declare -A TIMES=()
+step_start=0
+begin() { step_start=$SECONDS; ft_log "== $1"; }
+end_step() { TIMES[$1]=$((SECONDS - step_start)); ft_log "   $1 took ${TIMES[$1]}s"; }
+
+compose() {
+  docker-compose -f "$SRC/docker/compose.yml" -p "$PROJECT" "$@"
+}
+
+teardown() {
+  local rc=$?
+  set +e
+  trap - EXIT INT TERM
+  if [ "$COMPOSE_UP" = 1 ]; then
+    ft_log "teardown: compose down"
+    timeout 180 env FT_RESULTS="${RESULTS:-/tmp}" FT_IMAGE=$IMAGE \
+      docker-compose -f "$SRC/docker/compose.yml" -p "$PROJECT" down --volumes --remove-orphans -t 20 \
+      >"$WORK/compose-down.log" 2>&1
+  fi
+  FT_ENGINE_LOG_COPY=$WORK/dockerd.log ft_engine_stop
+  if [ -n "$RESULTS" ] && [ "${FT_TEST_KEEP:-0}" != 1 ] && [ "$rc" -eq 0 ]; then rm -rf "$RESULTS"; fi
+  if [ "${FLOCKTRACK_DOCKER_CLEAN:-0}" = 1 ]; then rm -rf "$WORK/engine"; fi
+  if [ "${#TIMES[@]}" -gt 0 ]; then
+    echo "timings (s):"; for k in "${!TIMES[@]}"; do printf '  %-12s %s\n' "$k" "${TIMES[$k]}"; done
+  fi
+  exit "$rc"
+}
+trap teardown EXIT
+trap 'exit 130' INT
+trap 'exit 143' TERM
+
+# ------------------------------------------------------------ engine
+begin engine
+ft_engine_start "$WORK/engine"
+end_step engine
+
+# ------------------------------------------------------------ base image
+if "$DOCKER" image inspect "$BASE" >/dev/null 2>&1; then
+  ft_log "base: $BASE already in the engine"
+else
+  if [ ! -s "$BASE_TAR" ]; then
+    command -v debootstrap >/dev/null || skip "debootstrap not installed and no cached $BASE_TAR"
+    begin debootstrap
+    rootfs=$WORK/rootfs
+    rm -rf "$rootfs"
+    timeout "$T_DEBOOTSTRAP" debootstrap --variant=minbase bookworm "$rootfs" "$MIRROR" \
+      >"$WORK/debootstrap.log" 2>&1 || { tail -n 20 "$WORK/debootstrap.log"; echo "FAIL: debootstrap"; exit 1; }
+    # Like the official image: updates and security suites, no package cache.
+    printf 'deb %s bookworm main\ndeb %s bookworm-updates main\ndeb %s-security bookworm-security main\n' \
+      "$MIRROR" "$MIRROR" "$MIRROR" >"$rootfs/etc/apt/sources.list"
+    rm -rf "$rootfs"/var/cache/apt/archives/*.deb "$rootfs"/var/lib/apt/lists/*
+    tar -C "$rootfs" --numeric-owner -cf "$BASE_TAR.tmp" .
+    mv "$BASE_TAR.tmp" "$BASE_TAR"
+    rm -rf "$rootfs"
+    end_step debootstrap
+  else
+    ft_log "base: using cached $BASE_TAR"
+  fi
+  begin import
+  timeout 300 "$DOCKER" import --change 'CMD ["bash"]' "$BASE_TAR" "$BASE" >/dev/null
+  end_step import
+fi
+
+# ------------------------------------------------------------ project image
+begin image
+if ! timeout "$T_BUILD" "$DOCKER" build -f "$SRC/docker/Dockerfile" -t "$IMAGE" "$SRC" \
+     >"$WORK/image-build.log" 2>&1; then
+  tail -n 40 "$WORK/image-build.log"
+  echo "FAIL: image build (log: $WORK/image-build.log)"
+  exit 1
+fi
+end_step image
+"$DOCKER" image ls "$IMAGE" --format 'image {{.Repository}}:{{.Tag}} {{.Size}}'
+# Dangling layers of earlier builds would pile up in the data root.
+"$DOCKER" image prune -f >/dev/null 2>&1 || true
+
+# ------------------------------------------------------------ compose run
+RESULTS=$(mktemp -d "$WORK/results.XXXXXX")
+chown 10001:10001 "$RESULTS"   # the image's user (compose default FT_UID/FT_GID)
+export FT_RESULTS=$RESULTS FT_IMAGE=$IMAGE FT_AGENTS=$AGENTS FT_STEPS=$STEPS \
+       FT_SCENARIO=$SCENARIO FT_LAW=$LAW FT_DDS=$VENDOR
+begin compose
+COMPOSE_UP=1
+compose_rc=0
+timeout "$T_RUN" docker-compose -f "$SRC/docker/compose.yml" -p "$PROJECT" \
+  up --no-build --scale agent="$AGENTS" --abort-on-container-exit --exit-code-from world \
+  >"$WORK/compose-up.log" 2>&1 || compose_rc=$?
+end_step compose
+if [ "$compose_rc" -ne 0 ]; then
+  tail -n 60 "$WORK/compose-up.log"
+  echo "FAIL: compose up exited $compose_rc (124 = timeout; log: $WORK/compose-up.log)"
+  exit 1
+fi
+
+# ------------------------------------------------------------ checks
+ls -l "$RESULTS"
+[ -s "$RESULTS/load.csv" ] || { echo "FAIL: no load.csv"; exit 1; }
+[ "$(wc -l <"$RESULTS/load.csv")" -ge 2 ] || { echo "FAIL: load.csv has no data rows"; exit 1; }
+python3 - "$RESULTS/summary.json" <<'EOF'
+import json, sys
+with open(sys.argv[1]) as f:
+    summary = json.load(f)
+found = []
+def walk(x):
+    if isinstance(x, dict):
+        for k, v in x.items():
+            if k == "neighbour_misses":
+                found.append(v)
+            walk(v)
+    elif isinstance(x, list):
+        for v in x:
+            walk(v)
+walk(summary)
+if not found:
+    sys.exit("FAIL: summary.json has no neighbour_misses")
+if any(v != 0 for v in found):
+    sys.exit(f"FAIL: neighbour_misses {found}")
+print("summary.json ok: neighbour_misses", found)
+EOF
+echo "PASS: compose run with $AGENTS agents ($VENDOR, $SCENARIO, $LAW, $STEPS steps)"

@@ -1,0 +1,12 @@
+# Unit tests of flocktrack::io: scenario validation, state CSV, JSON, the
+# command-line parser and the run recorder (record.pb frames).
+add_executable(io_unit_tests
+  scenario_test.cpp
+  state_csv_test.cpp
+  json_test.cpp
+  cli_test.cpp
+  run_recorder_test.cpp
+)
+target_link_libraries(io_unit_tests PRIVATE flocktrack::io flocktrack::proto GTest::gtest_main flocktrack::options)
+target_compile_definitions(io_unit_tests PRIVATE FLOCKTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(io_unit_tests PROPERTIES LABELS "unit" DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,67 @@
+// flocktrack-world: the world process of a distributed run.
+#include <spdlog/spdlog.h>
+
+#include <iostream>
+
+#include "flocktrack/io/cli.hpp"
+#include "flocktrack/io/stop_signal.hpp"
+#include "flocktrack/transport/backend.hpp"
+#include "flocktrack/world/world_node.hpp"
+
+int main(int argc, char** argv) {
+  using namespace flocktrack;
+  io::CommandLine cl("flocktrack-world",
+                     "The world of a distributed flocktrack run: waits for --agents agent processes on the DDS\n"
+                     "domain, runs the scenario in lock-step and writes metrics.csv, summary.json,\n"
+                     "final_state.csv, snapshots.csv, load.csv and record.pb to --out.\n"
+                     "Network (env): FLOCKTRACK_DDS_INTERFACE, FLOCKTRACK_DDS_PEERS, FLOCKTRACK_DDS_MULTICAST.");
+  cl.option("scenario", "FILE", "scenario file (protobuf text)")
+      .option("law", "LAW", "nocom, single or multi", "multi")
+      .option("agents", "N", "number of agents (overrides the scenario's n)")
+      .option("steps", "K", "stop after K steps (default: the scenario's duration)")
+      .option("out", "DIR", "output folder", "out/world")
+      .option("dds", "VENDOR", "DDS backend", transport::default_backend())
+      .option("domain", "D", "DDS domain id", "0")
+      .option("max-participants", "N", "participants the run may have (sizes discovery; default agents + 10)")
+      .option("join-timeout", "SECONDS", "wait this long for all agents to join", "120")
+      .option("agent-timeout", "SECONDS", "drop an agent whose control is this late", "5")
+      .option("snapshot-every", "K", "write every agent's state every K steps", "50")
+      .flag("progress", "print 'progress <step> <steps> <alive>' lines on stdout")
+      .option("log-level", "LEVEL", "trace, debug, info, warn, error", "info");
+  std::unique_ptr<io::Scenario> scenario;
+  world::WorldOptions options;
+  std::unique_ptr<transport::Participant> participant;
+  try {
+    if (!cl.parse(argc - 1, argv + 1)) return 0;
+    spdlog::set_level(spdlog::level::from_str(cl.get("log-level")));
+    scenario = std::make_unique<io::Scenario>(io::load_scenario_file(cl.get("scenario")));
+    const auto law = parse_law(cl.get("law"));
+    if (!law) throw io::UsageError("--law must be nocom, single or multi, got '" + cl.get("law") + "'");
+    options.law = *law;
+    if (auto n = cl.get_int_optional("agents", 1, 10000)) scenario->agents = static_cast<int>(*n);
+    if (auto k = cl.get_int_optional("steps", 1, scenario->steps)) scenario->steps = static_cast<int>(*k);
+    options.out = cl.get("out");
+    options.dds = cl.get("dds");
+    options.join_timeout = std::chrono::milliseconds(cl.get_int("join-timeout", 1, 86400) * 1000);
+    options.first_step_timeout = options.join_timeout;
+    options.agent_timeout = std::chrono::milliseconds(static_cast<long long>(cl.get_double("agent-timeout") * 1000));
+    options.snapshot_every = static_cast<int>(cl.get_int("snapshot-every", 0, 1000000000));
+    options.progress_lines = cl.flag_set("progress");
+    const int domain = static_cast<int>(cl.get_int("domain", 0, 232));
+    const int max_participants =
+        static_cast<int>(cl.get_int_optional("max-participants", 2, 10000).value_or(scenario->agents + 10));
+    participant = transport::create_participant(
+        options.dds, transport::ParticipantConfig::from_environment(domain, "world", max_participants));
+  } catch (const std::exception& e) {
+    std::cerr << "flocktrack-world: " << e.what() << "\n";
+    return 2;
+  }
+  const auto& stop = io::install_stop_handler();
+  try {
+    world::WorldNode node(*participant, *scenario, options);
+    return node.run(stop);
+  } catch (const std::exception& e) {
+    std::cerr << "flocktrack-world: " << e.what() << "\n";
+    return 1;
+  }
+}
