@@ -1,5 +1,5 @@
 # flocktrack with docker compose: one world container, N agent containers,
-# all from one image, talking DDS over a private bridge only.
+# all from one image, talking DDS over the compose bridge only.
 #
 #   FT_AGENTS=10 docker compose -f docker/compose.yml up \
 #       --scale agent=10 --abort-on-container-exit --exit-code-from world
@@ -80,7 +80,12 @@ services:
       <<: *flocktrack-environment
 
 networks:
-  # internal: no route out of the bridge (no NAT to the host's network), so
-  # DDS traffic, multicast included, stays between these containers.
+  # A plain bridge network. Not `internal: true`: with br_netfilter (which
+  # dockerd turns on) an internal network's isolation rules drop every
+  # packet whose destination is outside the subnet, multicast included, so
+  # multicast discovery would fail. DDS still stays on the bridge: its
+  # locators are the containers' own addresses and the multicast group, and
+  # the host does not route multicast. tests/docker/compose_test.sh checks
+  # that no packet from the compose network leaves through another interface.
   flock:
-    internal: true
+    driver: bridge

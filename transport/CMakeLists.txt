@@ -7,6 +7,7 @@
 #   create_<name>_participant(const flocktrack::transport::ParticipantConfig&);
 # with no vendor header in it.
 set(FLOCKTRACK_BACKENDS "")
+set(FLOCKTRACK_BACKENDS_WITH_RUN_SUPPORT "")
 if(FLOCKTRACK_DDS STREQUAL "fastdds" OR FLOCKTRACK_DDS STREQUAL "both")
   add_subdirectory(fastdds)
   list(APPEND FLOCKTRACK_BACKENDS fastdds)
@@ -16,5 +17,7 @@ if(FLOCKTRACK_DDS STREQUAL "cyclonedds" OR FLOCKTRACK_DDS STREQUAL "both")
   list(APPEND FLOCKTRACK_BACKENDS cyclonedds)
 endif()
 set(FLOCKTRACK_BACKENDS ${FLOCKTRACK_BACKENDS} PARENT_SCOPE)
+# Backends that need a run-support process (e.g. a discovery server) append
+# themselves here and define start_<name>_run_support().
 
 add_subdirectory(select)

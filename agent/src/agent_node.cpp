@@ -131,8 +131,8 @@ int AgentNode::run(const std::atomic<bool>& stop) {
       incoming.clear();
       state_reader->take(incoming);
       for (const NeighborState& s : incoming) {
+        if (s.id == id) continue;  // our own sample, delivered inside this process: no traffic
         ++rx_states;
-        if (s.id == id) continue;
         if (s.id < 0 || !plausible(s.q) || !plausible(s.p)) {
           ++rejected;
           if (reported_bad.insert(s.id).second)

@@ -1,5 +1,6 @@
 // flocktrack-agent: one sensor of the flock. Needs no id: the world assigns
 // one on joining, so identical containers or processes work.
+#include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
@@ -31,6 +32,8 @@ int main(int argc, char** argv) {
   std::unique_ptr<transport::Participant> participant;
   try {
     if (!cl.parse(argc - 1, argv + 1)) return 0;
+    // Logs go to stderr: stdout carries the progress lines the launcher reads.
+    spdlog::set_default_logger(spdlog::stderr_color_st("flocktrack"));
     spdlog::set_level(spdlog::level::from_str(cl.get("log-level")));
     options.join_timeout = std::chrono::milliseconds(cl.get_int("join-timeout", 1, 86400) * 1000);
     options.body_timeout = options.join_timeout;

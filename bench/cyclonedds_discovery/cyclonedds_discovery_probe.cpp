@@ -56,6 +56,8 @@ struct Options {
   int cell_size = 10;
   int max_participants = 0;  // 0: n + 4
   std::string xml;           // extra Cyclone XML fragment for the children
+  std::string traced_xml;    // ... and one for one child only (e.g. tracing)
+  int traced_id = -1;        // which: -1 the world, else agent id
   // child-only
   std::string role;
   int id = -1;
@@ -395,6 +397,10 @@ int run_parent(const Options& o, const std::string& self) {
   auto spawn = [&](const std::string& role, int id) {
     const pid_t pid = fork();
     if (pid == 0) {
+      if (id == o.traced_id && !o.traced_xml.empty()) {
+        std::string x = o.xml.empty() ? o.traced_xml : o.xml + "," + o.traced_xml;
+        setenv("FLOCKTRACK_CYCLONEDDS_XML", x.c_str(), 1);
+      }
       close(rep[0]);
       close(go[1]);
       std::vector<std::string> args = {self,
@@ -432,7 +438,8 @@ int run_parent(const Options& o, const std::string& self) {
   };
   spawn("world", -1);
   for (int i = 0; i < o.n; ++i) {
-    if (o.stagger_ms > 0) std::this_thread::sleep_for(std::chrono::milliseconds(o.stagger_ms));
+    // On an absolute schedule, so a starved parent does not stretch the start.
+    if (o.stagger_ms > 0) std::this_thread::sleep_until(t0 + std::chrono::milliseconds(o.stagger_ms * (i + 1)));
     spawn("agent", i);
   }
   const double spawn_ms = ms_since(t0);
@@ -586,6 +593,8 @@ int main(int argc, char** argv) {
     else if (a == "--cell-size") o.cell_size = std::max(1, std::stoi(next()));
     else if (a == "--max-participants") o.max_participants = std::stoi(next());
     else if (a == "--xml") o.xml = next();
+    else if (a == "--traced-xml") o.traced_xml = next();
+    else if (a == "--traced-id") o.traced_id = std::stoi(next());
     else if (a == "--child") o.role = next();
     else if (a == "--id") o.id = std::stoi(next());
     else if (a == "--report-fd") o.report_fd = std::stoi(next());
@@ -593,7 +602,7 @@ int main(int argc, char** argv) {
     else {
       std::fprintf(stderr,
                    "usage: %s [--n N] [--domain D] [--stagger-ms MS] [--timeout-s S] [--round-s S] [--cell-size K] "
-                   "[--max-participants M] [--xml FRAGMENT]\n",
+                   "[--max-participants M] [--xml FRAGMENT] [--traced-xml FRAGMENT [--traced-id ID]]\n",
                    argv[0]);
       return 2;
     }

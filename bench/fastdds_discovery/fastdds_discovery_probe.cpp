@@ -1,7 +1,7 @@
 // Discovery and lock-step probe for the Fast DDS backend.
 //
 //   fastdds_discovery_probe --agents N [--domain D] [--timeout S] [--rounds-s S]
-//                           [--round tick|body|full] [--stagger-ms M] [--server]
+//                           [--round tick|body|full|idle] [--stagger-ms M] [--server]
 //
 // The launcher forks/execs itself once for the world and N times for agents.
 // Every child creates a backend Participant through create_fastdds_participant
@@ -72,10 +72,21 @@ double ms_since(long long t0) { return (now_ns() - t0) / 1e6; }
 
 int block_of(int agent) { return (agent - 1) / 10; }
 
+std::string cell_name(int block) {
+  char s[32];
+  std::snprintf(s, sizeof s, "c%d", block);
+  return s;
+}
+std::string agent_partition(int agent) {
+  char s[32];
+  std::snprintf(s, sizeof s, "a%d", agent);
+  return s;
+}
+
 ft::Partitions state_read_partitions(int agent, int agents) {
   const int b = block_of(agent), last = block_of(agents);
   ft::Partitions p;
-  for (int x = std::max(0, b - 1); x <= std::min(last, b + 1); ++x) p.push_back("c" + std::to_string(x));
+  for (int x = std::max(0, b - 1); x <= std::min(last, b + 1); ++x) p.push_back(cell_name(x));
   return p;
 }
 
@@ -108,8 +119,8 @@ int run_agent(const Options& o) {
   auto assign = p->create_reader<ft::Assignment>();
   auto config = p->create_reader<ft::RunConfig>();
   auto status = p->create_reader<ft::RunStatus>();
-  auto body = p->create_reader<ft::Body>({"a" + std::to_string(i)});
-  auto state_w = p->create_writer<ft::NeighborState>({"c" + std::to_string(block_of(i))});
+  auto body = p->create_reader<ft::Body>({agent_partition(i)});
+  auto state_w = p->create_writer<ft::NeighborState>({cell_name(block_of(i))});
   auto state_r = p->create_reader<ft::NeighborState>(state_read_partitions(i, o.agents));
   auto control = p->create_writer<ft::Control>();
   const int peers = state_peers(i, o.agents);
@@ -134,7 +145,9 @@ int run_agent(const Options& o) {
   while (Clock::now() < life_end) {
     p->wait_for_data(20ms);
     if (!reported && matched()) {
-      say("M " + std::to_string(i) + " " + std::to_string(ms_since(o.t0_ns)));
+      char line[64];
+      std::snprintf(line, sizeof line, "M %d %.1f", i, ms_since(o.t0_ns));
+      say(line);
       reported = true;
     } else if (!reported && Clock::now() > match_deadline) {
       std::ostringstream s;
@@ -196,7 +209,7 @@ int run_world(const Options& o) {
   auto config = p->create_writer<ft::RunConfig>();
   auto status = p->create_writer<ft::RunStatus>();
   std::vector<std::unique_ptr<ft::Writer<ft::Body>>> bodies;
-  for (int i = 1; i <= n; ++i) bodies.push_back(p->create_writer<ft::Body>({"a" + std::to_string(i)}));
+  for (int i = 1; i <= n; ++i) bodies.push_back(p->create_writer<ft::Body>({agent_partition(i)}));
   auto control = p->create_reader<ft::Control>();
   config->write({1, "probe", "multi", n});
 
@@ -218,7 +231,9 @@ int run_world(const Options& o) {
     p->wait_for_data(20ms);
     join->take(joins);
     if (!reported && matched()) {
-      say("M 0 " + std::to_string(ms_since(o.t0_ns)));
+      char line[64];
+      std::snprintf(line, sizeof line, "M 0 %.1f", ms_since(o.t0_ns));
+      say(line);
       reported = true;
     } else if (!reported && Clock::now() > match_deadline) {
       int body_ok = 0;
@@ -243,6 +258,13 @@ int run_world(const Options& o) {
   std::vector<double> round_ms;
   ft::Body b;
   b.expected_neighbours = o.round == "full" ? 1 : -1;
+  if (o.round == "idle") {  // measure the background cost of a matched, silent graph
+    std::this_thread::sleep_until(rounds_end);
+    char line[64];
+    std::snprintf(line, sizeof line, "R 0 0 %.3f 0 0", o.rounds_s);
+    say(line);
+    return 0;
+  }
   while (Clock::now() < rounds_end) {
     ++step;
     const auto start = Clock::now();
@@ -284,6 +306,9 @@ int run_world(const Options& o) {
 
 // ---- launcher ---------------------------------------------------------------------
 
+volatile sig_atomic_t g_stop = 0;  // SIGTERM/SIGINT to the launcher: clean up children
+void on_signal(int) { g_stop = 1; }
+
 struct Child {
   pid_t pid = -1;
   int out = -1;  // read end of its stdout
@@ -295,6 +320,36 @@ long rss_kib(pid_t pid) {
   std::ifstream f("/proc/" + std::to_string(pid) + "/status");
   for (std::string line; std::getline(f, line);)
     if (line.rfind("VmRSS:", 0) == 0) return std::atol(line.c_str() + 6);
+  return 0;
+}
+
+// utime + stime of all children, in seconds.
+double children_cpu_s(const std::vector<Child>& kids) {
+  long long ticks = 0;
+  for (const auto& k : kids) {
+    std::ifstream f("/proc/" + std::to_string(k.pid) + "/stat");
+    std::string all((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+    const auto rp = all.rfind(')');
+    if (rp == std::string::npos) continue;
+    std::istringstream rest(all.substr(rp + 2));
+    std::string field;
+    for (int i = 3; i <= 15 && rest >> field; ++i)
+      if (i == 14 || i == 15) ticks += std::atoll(field.c_str());
+  }
+  return static_cast<double>(ticks) / static_cast<double>(::sysconf(_SC_CLK_TCK));
+}
+
+long long udp_out_datagrams() {
+  std::ifstream f("/proc/net/snmp");
+  std::string line;
+  while (std::getline(f, line)) {
+    if (line.rfind("Udp: ", 0) == 0 && line.find("InDatagrams") == std::string::npos) {
+      std::istringstream s(line.substr(5));
+      long long in = 0, noports = 0, inerr = 0, out = 0;
+      s >> in >> noports >> inerr >> out;
+      return out;
+    }
+  }
   return 0;
 }
 
@@ -327,12 +382,15 @@ Child spawn(const std::string& self, const Options& o, const std::string& role, 
 
 int launch(const Options& o_in, const std::string& self) {
   Options o = o_in;
+  ::signal(SIGTERM, on_signal);
+  ::signal(SIGINT, on_signal);
   pid_t server = -1;
   if (o.server) {
     server = ft::fastdds::start_discovery_server("127.0.0.1", static_cast<std::uint16_t>(o.server_port));
     ::setenv("FLOCKTRACK_FASTDDS_DISCOVERY_SERVER", ("127.0.0.1:" + std::to_string(o.server_port)).c_str(), 1);
   }
   o.t0_ns = now_ns();
+  const long long udp_at_start = udp_out_datagrams();
   std::vector<Child> kids;
   kids.push_back(spawn(self, o, "world", 0));
   for (int i = 1; i <= o.agents; ++i) {
@@ -346,8 +404,10 @@ int launch(const Options& o_in, const std::string& self) {
   const auto deadline = Clock::now() + std::chrono::duration<double>(o.timeout_s + 2);
   bool go_sent = false;
   Clock::time_point go_at{};
+  double cpu_at_go = 0;
+  long long udp_at_go = 0, discovery_udp = 0;
   const auto total_end = Clock::now() + std::chrono::duration<double>(o.timeout_s + o.rounds_s + 10);
-  while (Clock::now() < total_end) {
+  while (Clock::now() < total_end && !g_stop) {
     std::vector<pollfd> fds;
     for (const auto& k : kids) fds.push_back({k.out, POLLIN, 0});
     ::poll(fds.data(), fds.size(), 50);
@@ -379,11 +439,16 @@ int launch(const Options& o_in, const std::string& self) {
       (void)!::write(kids[0].in, "go\n", 3);
       go_sent = true;
       go_at = Clock::now();
+      cpu_at_go = children_cpu_s(kids);
+      udp_at_go = udp_out_datagrams();
+      discovery_udp = udp_at_go - udp_at_start;
       if (!all) break;  // no rounds without a complete graph
     }
     if (!results.empty()) break;
   }
-  (void)go_at;
+  const double phase_s = go_sent ? std::chrono::duration<double>(Clock::now() - go_at).count() : 0;
+  const double phase_cpu = go_sent ? children_cpu_s(kids) - cpu_at_go : 0;
+  const long long phase_udp = go_sent ? udp_out_datagrams() - udp_at_go : 0;
   for (auto& k : kids) ::kill(k.pid, SIGKILL);
   for (auto& k : kids) {
     ::waitpid(k.pid, nullptr, 0);
@@ -402,6 +467,8 @@ int launch(const Options& o_in, const std::string& self) {
               o.agents + 1, t.empty() ? 0.0 : t[t.size() / 2],
               static_cast<int>(t.size()) == o.agents + 1 ? std::to_string(static_cast<int>(t.back())).c_str() : "TIMEOUT",
               rss_world / 1024.0, rss_agent / 1024.0);
+  std::printf("discovery: %lld UDP datagrams sent (host-wide); after match: %.1f s, %.2f CPU-s (%.0f%% of one core), %lld datagrams\n",
+              discovery_udp, phase_s, phase_cpu, phase_s > 0 ? 100 * phase_cpu / phase_s : 0.0, phase_udp);
   for (std::size_t j = 0; j < unmatched.size() && j < 5; ++j) std::printf("  %s\n", unmatched[j].c_str());
   if (unmatched.size() > 5) std::printf("  ... %zu unmatched\n", unmatched.size());
   for (const auto& r : results) {
@@ -440,7 +507,7 @@ int main(int argc, char** argv) {
     else if (k == "--t0") o.t0_ns = std::stoll(next());
     else {
       std::fprintf(stderr,
-                   "usage: %s --agents N [--domain D] [--timeout S] [--rounds-s S] [--round tick|body|full] "
+                   "usage: %s --agents N [--domain D] [--timeout S] [--rounds-s S] [--round tick|body|full|idle] "
                    "[--stagger-ms M] [--server [--server-port P]]\n",
                    argv[0]);
       return 2;

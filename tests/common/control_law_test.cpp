@@ -219,7 +219,7 @@ TEST(NeighbourChecksum, OrderIndependentSetFingerprint) {
   // output for state 0 is the well-known 0xe220a8397b1dcdaf.
   EXPECT_EQ(id_fingerprint(0), 0xe220a8397b1dcdafULL);
   EXPECT_EQ(id_fingerprint(1), 0x910a2dec89025cc1ULL);
-  const AgentState a{3, {}, {}}, b{8, {}, {}}, c{11, {}, {}};
+  const AgentState a{3, Vec::Zero(), Vec::Zero()}, b{8, Vec::Zero(), Vec::Zero()}, c{11, Vec::Zero(), Vec::Zero()};
   const AgentState abc[] = {a, b, c}, cab[] = {c, a, b}, ab[] = {a, b};
   EXPECT_EQ(neighbour_checksum(abc), neighbour_checksum(cab));
   EXPECT_EQ(neighbour_checksum(abc), id_fingerprint(3) + id_fingerprint(8) + id_fingerprint(11));

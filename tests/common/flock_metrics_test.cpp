@@ -64,18 +64,18 @@ TEST(GapCounter, CountsCrossingsUntilGapTime) {
   const Obstacle obs[] = {{Vec(0, 0, 0), 2.0}, {Vec(10, 0, 0), 2.0}};
   GapCounter gap(obs, 2, 1.0, 3);
   ASSERT_TRUE(gap.enabled());
-  const AgentState before[] = {{0, Vec(5, -1, 0), {}}, {1, Vec(1, -1, 0), {}}, {2, Vec(5, -3, 0), {}}};
+  const AgentState before[] = {{0, Vec(5, -1, 0), Vec::Zero()}, {1, Vec(1, -1, 0), Vec::Zero()}, {2, Vec(5, -3, 0), Vec::Zero()}};
   // agent 0 crosses the gap; agent 1 passes through the obstacle side (x = 1, outside
   // the segment); agent 2 stays below
-  const AgentState after[] = {{0, Vec(5, 1, 0), {}}, {1, Vec(1, 1, 0), {}}, {2, Vec(5, -2, 0), {}}};
+  const AgentState after[] = {{0, Vec(5, 1, 0), Vec::Zero()}, {1, Vec(1, 1, 0), Vec::Zero()}, {2, Vec(5, -2, 0), Vec::Zero()}};
   gap.observe(before, after, 0.5);
   EXPECT_EQ(gap.count(), 1);
   // crossing back is not counted twice
   gap.observe(after, before, 0.6);
   EXPECT_EQ(gap.count(), 1);
   // after gap_time nothing counts
-  const AgentState late_before[] = {{0, Vec(5, -1, 0), {}}, {1, Vec(1, -1, 0), {}}, {2, Vec(5, -1, 0), {}}};
-  const AgentState late_after[] = {{0, Vec(5, 1, 0), {}}, {1, Vec(1, 1, 0), {}}, {2, Vec(5, 1, 0), {}}};
+  const AgentState late_before[] = {{0, Vec(5, -1, 0), Vec::Zero()}, {1, Vec(1, -1, 0), Vec::Zero()}, {2, Vec(5, -1, 0), Vec::Zero()}};
+  const AgentState late_after[] = {{0, Vec(5, 1, 0), Vec::Zero()}, {1, Vec(1, 1, 0), Vec::Zero()}, {2, Vec(5, 1, 0), Vec::Zero()}};
   gap.observe(late_before, late_after, 1.5);
   EXPECT_EQ(gap.count(), 1);
 }

@@ -5,7 +5,7 @@
 find_program(FLOCKTRACK_BASH bash REQUIRED)
 add_test(NAME docker.compose
   COMMAND ${FLOCKTRACK_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/compose_test.sh
-          ${CMAKE_CURRENT_BINARY_DIR}/work)
+          ${CMAKE_BINARY_DIR}/docker-test)
 set_tests_properties(docker.compose PROPERTIES
   LABELS "docker"
   SKIP_RETURN_CODE 77

@@ -16,7 +16,9 @@
 #
 # Knobs: FT_TEST_AGENTS (10), FT_TEST_STEPS (200), FT_TEST_SCENARIO (sine),
 # FT_TEST_LAW (multi), FT_TEST_DDS (fastdds), FT_TEST_KEEP=1 keeps the
-# results folder, FLOCKTRACK_DOCKER_CLEAN=1 deletes the data root at the end.
+# results folder, FLOCKTRACK_DOCKER_CLEAN=1 deletes the data root at the end,
+# FT_TEST_CONTEXT=DIR builds from another context (with docker/Dockerfile of
+# this repo; for checking the docker files against stand-in sources).
 # Time limits (seconds): FT_TEST_DEBOOTSTRAP_TIMEOUT (900),
 # FT_TEST_BUILD_TIMEOUT (3000), FT_TEST_RUN_TIMEOUT (900).
 set -euo pipefail
@@ -39,6 +41,7 @@ BASE=debian:bookworm
 BASE_TAR=$CACHE/debian-bookworm-minbase.tar
 PROJECT=flocktracktest
 MIRROR=http://deb.debian.org/debian
+CONTEXT=${FT_TEST_CONTEXT:-$SRC}
 
 skip() { echo "SKIP: $*"; exit 77; }
 
@@ -98,6 +101,13 @@ trap 'exit 143' TERM
 begin engine
 ft_engine_start "$WORK/engine"
 end_step engine
+# Guard (hygiene rule): no packet from a compose network may leave through
+# anything but a compose bridge; counted and dropped, checked after the run.
+POOL=${FT_ADDRESS_POOL#base=}; POOL=${POOL%%,*}
+iptables -I DOCKER-USER -s "$POOL" ! -o br-+ -j DROP
+guard_packets() {
+  iptables -L DOCKER-USER -n -v -x | awk -v p="$POOL" '$3 == "DROP" && $8 == p {print $1; exit}'
+}
 
 # ------------------------------------------------------------ base image
 if "$DOCKER" image inspect "$BASE" >/dev/null 2>&1; then
@@ -128,7 +138,7 @@ fi
 
 # ------------------------------------------------------------ project image
 begin image
-if ! timeout "$T_BUILD" "$DOCKER" build -f "$SRC/docker/Dockerfile" -t "$IMAGE" "$SRC" \
+if ! timeout "$T_BUILD" "$DOCKER" build -f "$SRC/docker/Dockerfile" -t "$IMAGE" "$CONTEXT" \
      >"$WORK/image-build.log" 2>&1; then
   tail -n 40 "$WORK/image-build.log"
   echo "FAIL: image build (log: $WORK/image-build.log)"
@@ -158,6 +168,13 @@ if [ "$compose_rc" -ne 0 ]; then
 fi
 
 # ------------------------------------------------------------ checks
+leaked=$(guard_packets)
+if [ "${leaked:-0}" != 0 ]; then
+  echo "FAIL: $leaked packets from the compose network tried to leave the bridge"
+  iptables -L DOCKER-USER -n -v -x
+  exit 1
+fi
+echo "network: no packet left the compose bridge"
 ls -l "$RESULTS"
 [ -s "$RESULTS/load.csv" ] || { echo "FAIL: no load.csv"; exit 1; }
 [ "$(wc -l <"$RESULTS/load.csv")" -ge 2 ] || { echo "FAIL: load.csv has no data rows"; exit 1; }

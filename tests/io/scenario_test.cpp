@@ -26,9 +26,6 @@ std::string error_of(const std::string& text) {
   return "";
 }
 
-#define EXPECT_HAS(haystack, needle) \
-  EXPECT_NE(std::string(haystack).find(needle), std::string::npos) << "message: " << (haystack)
-
 TEST(Scenario, ReferenceSineLoads) {
   const Scenario s = load_scenario_file(scenario_path("sine"));
   EXPECT_EQ(s.name, "sine");

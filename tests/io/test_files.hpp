@@ -48,4 +48,11 @@ inline std::string replaced(std::string text, const std::string& from, const std
   return text;
 }
 
+// EXPECT_HAS(text, part): text (evaluated once) contains part.
+inline ::testing::AssertionResult Contains(const std::string& text, const std::string& part) {
+  if (text.find(part) != std::string::npos) return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << "'" << part << "' not in:\n" << text;
+}
+#define EXPECT_HAS(text, part) EXPECT_TRUE(::flocktrack::testing_files::Contains((text), (part)))
+
 }  // namespace flocktrack::testing_files

@@ -5,12 +5,15 @@
 #include <poll.h>
 #include <signal.h>
 #include <spawn.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <algorithm>
 #include <iostream>
 #include <sstream>
 #include <thread>
@@ -19,6 +22,7 @@
 #include "commands.hpp"
 #include "flocktrack/io/cli.hpp"
 #include "flocktrack/io/scenario.hpp"
+#include "flocktrack/io/state_csv.hpp"
 #include "flocktrack/io/stop_signal.hpp"
 #include "flocktrack/transport/backend.hpp"
 #include "progress.hpp"
@@ -35,6 +39,7 @@ struct Child {
   pid_t pid = -1;
   std::string name;
   int exit_code = -1;  // -1 while running
+  rusage usage{};      // CPU time and peak RSS, once exited
 };
 
 // Spawns `argv` with stdout to `stdout_fd` (or the log) and stderr to the log file.
@@ -59,7 +64,7 @@ void reap(std::vector<Child>& children) {
   for (Child& c : children) {
     if (c.exit_code >= 0) continue;
     int status = 0;
-    if (waitpid(c.pid, &status, WNOHANG) == c.pid)
+    if (wait4(c.pid, &status, WNOHANG, &c.usage) == c.pid)
       c.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
   }
 }
@@ -83,7 +88,7 @@ void stop_all(std::vector<Child>& children, std::chrono::milliseconds grace) {
     if (c.exit_code < 0) {
       kill(c.pid, SIGKILL);
       int status = 0;
-      waitpid(c.pid, &status, 0);
+      wait4(c.pid, &status, 0, &c.usage);
       c.exit_code = 128 + SIGKILL;
     }
 }
@@ -107,6 +112,7 @@ int run_command(int argc, const char* const* argv, const char*) {
       .option("law", "LAW", "nocom, single or multi", "multi")
       .option("agents", "N", "number of agent processes (default: the scenario's n)")
       .option("steps", "K", "stop after K steps (default: the scenario's duration)")
+      .option("initial", "FILE.csv", "start from this state (id,qx,qy[,qz],px,py[,pz]); sets the agent count")
       .option("out", "DIR", "output folder (default: out/run-<scenario>-<law>)")
       .option("dds", "VENDOR", "DDS backend of world and agents: " + backends, transport::default_backend())
       .option("agent-dds", "LIST", "comma-separated vendors the agents cycle through (mixed-vendor run), e.g. "
@@ -128,6 +134,14 @@ int run_command(int argc, const char* const* argv, const char*) {
     law = cl.get("law");
     if (!parse_law(law)) throw io::UsageError("--law must be nocom, single or multi, got '" + law + "'");
     agents = static_cast<int>(cl.get_int_optional("agents", 1, 10000).value_or(scenario.agents));
+    std::optional<std::string> initial = cl.get_optional("initial");
+    if (initial) {
+      const auto state = io::read_state_csv(*initial, scenario.dimensions);
+      if (cl.has("agents") && static_cast<int>(state.size()) != agents)
+        throw io::UsageError("--agents " + std::to_string(agents) + " disagrees with the " +
+                             std::to_string(state.size()) + " agents of --initial " + *initial);
+      agents = static_cast<int>(state.size());
+    }
     dds = cl.get("dds");
     const auto built = transport::built_backends();
     auto check_vendor = [&](const std::string& v) {
@@ -148,6 +162,7 @@ int run_command(int argc, const char* const* argv, const char*) {
                   std::to_string(domain), "--max-participants", std::to_string(agents + 10), "--join-timeout",
                   cl.get("join-timeout"), "--agent-timeout", cl.get("agent-timeout"), "--snapshot-every",
                   cl.get("snapshot-every"), "--progress"};
+    if (initial) world_args.insert(world_args.end(), {"--initial", *initial});
     if (auto k = cl.get_int_optional("steps", 1, scenario.steps)) {
       world_args.insert(world_args.end(), {"--steps", std::to_string(*k)});
       scenario.steps = static_cast<int>(*k);
@@ -167,6 +182,26 @@ int run_command(int argc, const char* const* argv, const char*) {
     return 2;
   }
   const auto& stop = io::install_stop_handler();
+  // Whatever the vendors need besides participants (e.g. a discovery server),
+  // started first, stopped last, its environment passed to every child.
+  std::vector<std::unique_ptr<transport::RunSupport>> supports;
+  try {
+    std::vector<std::string> vendors = agent_dds;
+    vendors.push_back(dds);
+    std::sort(vendors.begin(), vendors.end());
+    vendors.erase(std::unique(vendors.begin(), vendors.end()), vendors.end());
+    for (const auto& v : vendors) {
+      transport::RunSupportRequest request{domain, agents + 1, logs.string(), vendors.size() > 1};
+      if (auto support = transport::start_run_support(v, request)) {
+        for (const auto& [key, value] : support->environment()) setenv(key.c_str(), value.c_str(), 1);
+        std::cerr << "flocktrack run: started " << support->describe() << "\n";
+        supports.push_back(std::move(support));
+      }
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "flocktrack run: " << e.what() << "\n";
+    return 1;
+  }
   std::vector<Child> children;
   int world_out[2];
   if (pipe(world_out) != 0) {
@@ -185,13 +220,19 @@ int run_command(int argc, const char* const* argv, const char*) {
       const std::vector<std::string> args = {sibling("flocktrack-agent").string(), "--dds", vendor, "--domain",
                                              std::to_string(domain), "--max-participants", std::to_string(agents + 10),
                                              "--join-timeout", cl.get("join-timeout")};
-      children.push_back({spawn(args, logs / ("agent-" + std::to_string(i) + ".log"), -1), "agent " + std::to_string(i)});
+      children.push_back({spawn(args, logs / ("agent-" + std::to_string(i) + ".log"), -1), "agent-" + std::to_string(i)});
       if (stagger_ms > 0) std::this_thread::sleep_for(std::chrono::milliseconds(stagger_ms));
     }
   } catch (const std::exception& e) {
     std::cerr << "flocktrack run: " << e.what() << "\n";
     stop_all(children, std::chrono::milliseconds(2000));
     return 1;
+  }
+
+  {
+    // Who is who, for users and tests that need to signal one process.
+    std::ofstream pids(logs / "pids.txt");
+    for (const Child& c : children) pids << c.name << " " << c.pid << "\n";
   }
 
   // Follow the world's progress lines until it exits.
@@ -232,6 +273,14 @@ int run_command(int argc, const char* const* argv, const char*) {
   stop_all(children, std::chrono::milliseconds(3000));
 
   const double wall = std::chrono::duration<double>(Clock::now() - start).count();
+  {
+    // What each process cost (bench/distributed reads it).
+    std::ofstream costs(logs / "processes.csv");
+    costs << "name,pid,exit_code,cpu_user_s,cpu_sys_s,max_rss_kib\n";
+    for (const Child& c : children)
+      costs << c.name << "," << c.pid << "," << c.exit_code << "," << c.usage.ru_utime.tv_sec + c.usage.ru_utime.tv_usec * 1e-6
+            << "," << c.usage.ru_stime.tv_sec + c.usage.ru_stime.tv_usec * 1e-6 << "," << c.usage.ru_maxrss << "\n";
+  }
   const int world_code = children[0].exit_code;
   int failed_agents = 0;
   for (std::size_t i = 1; i < children.size(); ++i) failed_agents += children[i].exit_code != 0;

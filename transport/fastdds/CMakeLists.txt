@@ -29,6 +29,7 @@ add_library(flocktrack_fastdds
   src/fastdds_participant.cpp
   src/fastdds_settings.cpp
   src/discovery_server.cpp
+  src/run_support.cpp
   $<TARGET_OBJECTS:flocktrack_fastdds_types>
 )
 add_library(flocktrack::fastdds ALIAS flocktrack_fastdds)
@@ -39,3 +40,5 @@ add_dependencies(flocktrack_fastdds flocktrack_fastdds_types)
 target_link_libraries(flocktrack_fastdds
   PUBLIC flocktrack::transport
   PRIVATE fastrtps fastcdr flocktrack::options)
+
+set(FLOCKTRACK_BACKENDS_WITH_RUN_SUPPORT ${FLOCKTRACK_BACKENDS_WITH_RUN_SUPPORT} fastdds PARENT_SCOPE)

@@ -1,9 +1,11 @@
 // flocktrack-world: the world process of a distributed run.
+#include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
 #include <iostream>
 
 #include "flocktrack/io/cli.hpp"
+#include "flocktrack/io/state_csv.hpp"
 #include "flocktrack/io/stop_signal.hpp"
 #include "flocktrack/transport/backend.hpp"
 #include "flocktrack/world/world_node.hpp"
@@ -18,6 +20,7 @@ int main(int argc, char** argv) {
   cl.option("scenario", "FILE", "scenario file (protobuf text)")
       .option("law", "LAW", "nocom, single or multi", "multi")
       .option("agents", "N", "number of agents (overrides the scenario's n)")
+      .option("initial", "FILE.csv", "start from this state (id,qx,qy[,qz],px,py[,pz]) instead of the seed")
       .option("steps", "K", "stop after K steps (default: the scenario's duration)")
       .option("out", "DIR", "output folder", "out/world")
       .option("dds", "VENDOR", "DDS backend", transport::default_backend())
@@ -33,6 +36,8 @@ int main(int argc, char** argv) {
   std::unique_ptr<transport::Participant> participant;
   try {
     if (!cl.parse(argc - 1, argv + 1)) return 0;
+    // Logs go to stderr: stdout carries the progress lines the launcher reads.
+    spdlog::set_default_logger(spdlog::stderr_color_st("flocktrack"));
     spdlog::set_level(spdlog::level::from_str(cl.get("log-level")));
     scenario = std::make_unique<io::Scenario>(io::load_scenario_file(cl.get("scenario")));
     const auto law = parse_law(cl.get("law"));
@@ -40,6 +45,13 @@ int main(int argc, char** argv) {
     options.law = *law;
     if (auto n = cl.get_int_optional("agents", 1, 10000)) scenario->agents = static_cast<int>(*n);
     if (auto k = cl.get_int_optional("steps", 1, scenario->steps)) scenario->steps = static_cast<int>(*k);
+    if (auto initial = cl.get_optional("initial")) {
+      options.initial = io::read_state_csv(*initial, scenario->dimensions);
+      if (cl.has("agents") && static_cast<int>(options.initial.size()) != scenario->agents)
+        throw io::UsageError("--agents " + std::to_string(scenario->agents) + " disagrees with the " +
+                             std::to_string(options.initial.size()) + " agents of --initial " + *initial);
+      scenario->agents = static_cast<int>(options.initial.size());
+    }
     options.out = cl.get("out");
     options.dds = cl.get("dds");
     options.join_timeout = std::chrono::milliseconds(cl.get_int("join-timeout", 1, 86400) * 1000);

@@ -88,7 +88,9 @@ int WorldNode::run(const std::atomic<bool>& stop) {
 
   // 2. Lock-step.
   Simulation sim(scenario_, options_.law,
-                 random_initial_state(n, scenario_.dimensions, scenario_.seed, scenario_.box_lo, scenario_.box_hi));
+                 options_.initial.empty() ? random_initial_state(n, scenario_.dimensions, scenario_.seed,
+                                                                 scenario_.box_lo, scenario_.box_hi)
+                                          : options_.initial);
   io::RecorderOptions rec;
   rec.source = "world";
   rec.dds = options_.dds;
@@ -106,6 +108,7 @@ int WorldNode::run(const std::atomic<bool>& stop) {
   auto world_counters = p.counters().snapshot();
   bool completed = true;
   std::string reason;
+  double first_step_s = 0.0;  // step 0 waits for every agent to discover its neighbours
 
   for (int k = 0; k < scenario_.steps; ++k) {
     const auto step_start = Clock::now();
@@ -199,6 +202,7 @@ int WorldNode::run(const std::atomic<bool>& stop) {
     extras.alive = static_cast<int>(sim.agents().size());
     extras.neighbour_misses = step_misses;
     extras.step_wall_s = seconds_since(step_start);
+    if (k == 0) first_step_s = extras.step_wall_s;
     recorder.record_step(sim.step_index(), sim.time(), sim.metrics(), scenario_.target->position(sim.time()),
                          sim.agents(), extras);
     if (options_.progress_lines) {
@@ -217,8 +221,11 @@ int WorldNode::run(const std::atomic<bool>& stop) {
   extras.raw("dropped_agents", dropped_json + "]");
   extras.integer("agents_final", static_cast<std::int64_t>(sim.agents().size()));
   extras.number("join_s", std::chrono::duration<double>(stepping_start - run_start).count());
+  extras.number("first_step_s", first_step_s);
   extras.number("stepping_s", stepping_s);
   extras.number("steps_per_s", sim.step_index() / stepping_s);
+  // Steady stepping rate, without step 0's discovery wait.
+  extras.number("steps_per_s_after_first", sim.step_index() > 1 ? (sim.step_index() - 1) / (stepping_s - first_step_s) : 0.0);
   load.write_summary(extras);
   recorder.finish(sim.agents(), completed, reason, seconds_since(run_start));
   spdlog::info("world: {} {} steps in {:.2f} s ({:.1f} steps/s), neighbour misses {}, dropped {}",

@@ -1,6 +1,7 @@
 // fork/exec of Debian's fast-discovery-server, pinned to one UDPv4 address.
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -10,6 +11,8 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <map>
+#include <mutex>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -19,6 +22,17 @@
 
 namespace flocktrack::transport::fastdds {
 namespace {
+
+std::mutex g_mutex;
+std::map<pid_t, std::string> g_xml_files;
+
+void forget(pid_t pid) {
+  std::lock_guard<std::mutex> lock(g_mutex);
+  const auto it = g_xml_files.find(pid);
+  if (it == g_xml_files.end()) return;
+  ::unlink(it->second.c_str());
+  g_xml_files.erase(it);
+}
 
 // UDPv4 only (no SHM), allow-listed to `address`; user traffic on port+1.
 std::string server_xml(const std::string& address, std::uint16_t port) {
@@ -78,6 +92,9 @@ pid_t start_discovery_server(const std::string& address_in, std::uint16_t port) 
       ::dup2(null, STDIN_FILENO);
       ::dup2(null, STDOUT_FILENO);  // it prints a banner and waits for ^C
     }
+    // The server relays every client's discovery data: on a saturated host it
+    // must not starve behind its own clients. (Ignored without privileges.)
+    (void)::setpriority(PRIO_PROCESS, 0, -10);
     ::execl(exe, exe, "-i", "0", "-l", address.c_str(), "-p", port_s.c_str(), "-x", xml.c_str(),
             static_cast<char*>(nullptr));
     ::_exit(127);
@@ -91,6 +108,8 @@ pid_t start_discovery_server(const std::string& address_in, std::uint16_t port) 
       throw std::runtime_error("fastdds: fast-discovery-server exited at start (port " + port_s + " busy?)");
     }
   }
+  std::lock_guard<std::mutex> lock(g_mutex);
+  g_xml_files[pid] = xml;  // removed by stop_discovery_server
   return pid;
 }
 
@@ -101,11 +120,15 @@ void stop_discovery_server(pid_t pid, int grace_ms) {
   int status = 0;
   while (std::chrono::steady_clock::now() < deadline) {
     const pid_t r = ::waitpid(pid, &status, WNOHANG);
-    if (r == pid || r < 0) return;
+    if (r == pid || r < 0) {
+      forget(pid);
+      return;
+    }
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   ::kill(pid, SIGKILL);
   ::waitpid(pid, &status, 0);
+  forget(pid);
 }
 
 }  // namespace flocktrack::transport::fastdds

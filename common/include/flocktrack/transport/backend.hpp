@@ -4,6 +4,7 @@
 
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "flocktrack/transport/participant.hpp"
@@ -20,5 +21,28 @@ std::string default_backend();
 // Throws std::invalid_argument naming the vendor and the built ones when
 // `vendor` is not built.
 std::unique_ptr<Participant> create_participant(const std::string& vendor, const ParticipantConfig& config);
+
+// What a run on one machine needs besides its participants, e.g. a discovery
+// server: started by the launcher before the world and agents, stopped (by
+// destruction) after them.
+class RunSupport {
+ public:
+  virtual ~RunSupport() = default;
+  // Environment variables every process of the run must get.
+  virtual std::vector<std::pair<std::string, std::string>> environment() const = 0;
+  // One line for the launcher's log, e.g. "discovery server 127.0.0.1:11920 (pid 123)".
+  virtual std::string describe() const = 0;
+};
+
+struct RunSupportRequest {
+  int domain_id = 0;
+  int participants = 0;  // world + agents
+  std::string log_dir;   // where helper processes may log
+  bool mixed_vendors = false;  // other vendors' participants take part too
+};
+
+// Null when `vendor` needs nothing for such a run. Throws std::runtime_error
+// when what it needs cannot be started.
+std::unique_ptr<RunSupport> start_run_support(const std::string& vendor, const RunSupportRequest& request);
 
 }  // namespace flocktrack::transport

@@ -8,6 +8,7 @@
 #include <chrono>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "flocktrack/io/scenario.hpp"
 #include "flocktrack/transport/participant.hpp"
@@ -24,6 +25,8 @@ struct WorldOptions {
   // Later steps: an agent whose control is this late is dropped.
   std::chrono::milliseconds agent_timeout{5000};
   int snapshot_every = 50;
+  // Start from this state (ascending ids 0..n-1) instead of the scenario's seed.
+  std::vector<AgentState> initial;
   // Print "progress <step> <steps> <alive>" lines on stdout for the launcher.
   bool progress_lines = false;
 };

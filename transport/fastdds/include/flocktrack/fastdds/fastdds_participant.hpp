@@ -27,12 +27,21 @@
 #include <memory>
 #include <string>
 
+#include "flocktrack/transport/backend.hpp"
 #include "flocktrack/transport/participant.hpp"
 
 namespace flocktrack::transport {
 
 // The factory the backend select table calls (transport/select/backends.cpp.in).
 std::unique_ptr<Participant> create_fastdds_participant(const ParticipantConfig& config);
+
+// What the launcher starts for a Fast DDS run (see backend.hpp): a discovery
+// server for runs of more than kDiscoveryServerFrom participants, unless
+// FLOCKTRACK_FASTDDS_DISCOVERY says "peers" (or "server" to force it), the
+// user already points FLOCKTRACK_FASTDDS_DISCOVERY_SERVER at a server, or
+// other vendors take part (they cannot speak to a Fast DDS server).
+inline constexpr int kDiscoveryServerFrom = 40;
+std::unique_ptr<RunSupport> start_fastdds_run_support(const RunSupportRequest& request);
 
 namespace fastdds {
 

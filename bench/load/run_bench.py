@@ -1,0 +1,144 @@
+#!/usr/bin/python3
+"""bench/load: message load per agent per step against n, per law (DESIGN §8).
+
+Runs the sine scenario distributed for every n and law and reads the world's
+load accounting (summary.json, from the counters of the transport layer):
+NeighborState samples received per agent per step (mean, p95), the true
+neighbour count from ground truth, payload bytes received, discovery events.
+With --wire it also runs each case in network namespaces (bench/load/netns_run.sh)
+and adds the bytes that crossed each host's interface.
+
+Checks the issue's targets and prints them: Multi-CoM and No-CoM samples
+<= 2x the true neighbour count and flat within 25% from n = 30 up; Single-CoM
+= n - 1. Writes a CSV and a PNG plot.
+
+  bench/load/run_bench.py [--build build] [--ns 15,30,60,120,240] [--laws nocom,single,multi]
+                          [--steps 200] [--dds fastdds] [--out bench-out/load.csv]
+"""
+import argparse
+import os
+import sys
+
+sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "lib"))
+import flocktrack_runs  # noqa: E402
+
+
+def steps_for(n, law, base):
+    # Shorter runs for the large n (stated in the output): all-to-all costs n^2 per step.
+    if law == "single" and n >= 120:
+        return max(20, base // 4)
+    if n >= 240:
+        return max(50, base // 2)
+    return base
+
+
+def check_targets(rows):
+    lines, ok = [], True
+    for law in ("nocom", "multi"):
+        rs = sorted((r for r in rows if r["law"] == law), key=lambda r: r["n"])
+        for r in rs:
+            ratio = r["state_rx_per_agent_step_mean"] / max(r["true_neighbours_per_agent_step"], 1e-9)
+            good = ratio <= 2.0
+            ok &= good
+            lines.append(f"{law} n={r['n']}: {r['state_rx_per_agent_step_mean']:.2f} received vs "
+                         f"{r['true_neighbours_per_agent_step']:.2f} true neighbours = {ratio:.2f}x "
+                         f"({'ok' if good else 'over'} 2x)")
+        flat = [r["state_rx_per_agent_step_mean"] for r in rs if r["n"] >= 30]
+        if len(flat) >= 2:
+            spread = (max(flat) - min(flat)) / min(flat)
+            ok &= spread <= 0.25
+            lines.append(f"{law}: received per agent per step varies {100 * spread:.0f}% over n >= 30 "
+                         f"({'ok' if spread <= 0.25 else 'over'} 25%)")
+    for r in (r for r in rows if r["law"] == "single"):
+        good = abs(r["state_rx_per_agent_step_mean"] - (r["n"] - 1)) < 1e-9
+        ok &= good
+        lines.append(f"single n={r['n']}: {r['state_rx_per_agent_step_mean']:.2f} received, n-1 = {r['n'] - 1} "
+                     f"({'ok' if good else 'DIFFERENT'})")
+    return ok, lines
+
+
+def plot(rows, path):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, (a, b) = plt.subplots(1, 2, figsize=(12, 4.5))
+    names = {"nocom": "No-CoM (eq. 9)", "single": "Single-CoM (eq. 13)", "multi": "Multi-CoM (eq. 14)"}
+    for law in ("nocom", "single", "multi"):
+        rs = sorted((r for r in rows if r["law"] == law), key=lambda r: r["n"])
+        if not rs:
+            continue
+        ns = [r["n"] for r in rs]
+        a.plot(ns, [r["state_rx_per_agent_step_mean"] for r in rs], "o-", label=names[law])
+        b.plot(ns, [r["bytes_rx_per_agent_step"] for r in rs], "o-", label=names[law] + " payload")
+        if any(r.get("wire_bytes_per_agent_step") not in (None, "", "nan") for r in rs):
+            b.plot(ns, [float(r["wire_bytes_per_agent_step"] or "nan") for r in rs], "s--", label=names[law] + " wire")
+    truth = sorted({(r["n"], r["true_neighbours_per_agent_step"]) for r in rows if r["law"] == "multi"})
+    if truth:
+        a.plot([t[0] for t in truth], [t[1] for t in truth], "k:", label="true neighbours (Multi-CoM run)")
+    a.set(xscale="log", yscale="log", xlabel="agents n", ylabel="NeighborState samples received / agent / step",
+          title="Received samples per agent per step")
+    b.set(xscale="log", yscale="log", xlabel="agents n", ylabel="bytes received / agent / step",
+          title="Received bytes per agent per step")
+    for ax in (a, b):
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(fontsize=8)
+    fig.suptitle(f"flocktrack message load, sine scenario, {rows[0]['dds']}")
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--build", default="build")
+    ap.add_argument("--scenario", default="scenarios/sine.pbtxt")
+    ap.add_argument("--ns", default="15,30,60,120,240")
+    ap.add_argument("--laws", default="nocom,single,multi")
+    ap.add_argument("--steps", type=int, default=200)
+    ap.add_argument("--dds", default="fastdds")
+    ap.add_argument("--domain", type=int, default=170)
+    ap.add_argument("--out", default="bench-out/load.csv")
+    args = ap.parse_args()
+    exe = flocktrack_runs.find_bin(args.build)
+
+    rows = []
+    domain = args.domain
+    for n in [int(x) for x in args.ns.split(",")]:
+        for law in args.laws.split(","):
+            steps = steps_for(n, law, args.steps)
+            out = os.path.join(os.path.dirname(args.out) or ".", f"load-{args.dds}-{law}-{n}")
+            try:
+                s, _, wall = flocktrack_runs.run(exe, args.scenario, law, n, steps, out, args.dds, domain)
+            except Exception as e:  # a size discovery cannot reach is reported, not hidden
+                print(f"bench: n={n} {law}: {e}", file=sys.stderr)
+                continue
+            finally:
+                domain = domain + 1 if domain < 230 else 1
+            rows.append({
+                "n": n, "law": law, "dds": args.dds, "steps": s["steps"],
+                "state_rx_per_agent_step_mean": s["neighbour_samples_rx_per_agent_step"]["mean"],
+                "state_rx_per_agent_step_p95": s["neighbour_samples_rx_per_agent_step"]["p95"],
+                "true_neighbours_per_agent_step": s["true_neighbours_per_agent_step"],
+                "bytes_rx_per_agent_step": s["bytes_rx_per_agent_step"],
+                "wire_bytes_per_agent_step": "",
+                "discovery_events": s["discovery_events"],
+                "neighbour_misses": s["neighbour_misses"],
+                "wall_s": round(wall, 1),
+            })
+    if not rows:
+        sys.exit("bench: no run completed")
+    flocktrack_runs.write_csv(args.out, rows)
+    shown = dict(rows[0])
+    print(f"\nbench/load ({args.dds}, {args.scenario}; steps per run in the 'steps' column):")
+    flocktrack_runs.print_table([{k: (round(v, 2) if isinstance(v, float) else v) for k, v in r.items()} for r in rows],
+                                list(shown.keys()))
+    ok, lines = check_targets(rows)
+    print("\ntargets:")
+    for line in lines:
+        print("  " + line)
+    png = os.path.splitext(args.out)[0] + ".png"
+    plot(rows, png)
+    print(f"wrote {args.out} and {png}; targets {'met' if ok else 'NOT all met'}")
+
+
+if __name__ == "__main__":
+    main()

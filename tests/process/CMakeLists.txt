@@ -1,0 +1,40 @@
+# Process-level tests: real world and agent processes over real DDS.
+# They share the CPU and DDS ports, so they run one at a time (RESOURCE_LOCK).
+add_executable(flocktrack-rogue rogue_publisher.cpp)
+target_link_libraries(flocktrack-rogue PRIVATE flocktrack::io flocktrack::transport_select flocktrack::options)
+
+set(bin $<TARGET_FILE_DIR:flocktrack>)
+set(work ${CMAKE_CURRENT_BINARY_DIR}/work)
+
+# flocktrack_process_test(NAME SCRIPT LABELS TIMEOUT ARGS...)
+function(flocktrack_process_test name script labels timeout)
+  add_test(NAME ${name} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/${script} ${ARGN})
+  set_tests_properties(${name} PROPERTIES
+    LABELS "${labels}" TIMEOUT ${timeout} RESOURCE_LOCK dds
+    ENVIRONMENT "BIN=${bin};SRC=${PROJECT_SOURCE_DIR};WORK=${work}/${name}")
+endfunction()
+
+list(GET FLOCKTRACK_BACKENDS 0 first_dds)
+flocktrack_process_test(process.scenario_error scenario_error.sh process 60)
+set(domain 40)
+foreach(b IN LISTS FLOCKTRACK_BACKENDS)
+  foreach(law nocom single multi)
+    math(EXPR domain "${domain} + 1")
+    flocktrack_process_test(process.lockstep_equal.${b}.${law} lockstep_equal.sh process 1500
+      ${law} ${domain} 30 300 ${b} ${b})
+  endforeach()
+  math(EXPR domain "${domain} + 1")
+  flocktrack_process_test(process.loopback_only.${b} loopback_only.sh process 600 ${domain} ${b})
+  math(EXPR domain "${domain} + 1")
+  flocktrack_process_test(process.load_counters.${b} load_counters.sh process 900 ${domain} ${b})
+endforeach()
+if("fastdds" IN_LIST FLOCKTRACK_BACKENDS AND "cyclonedds" IN_LIST FLOCKTRACK_BACKENDS)
+  flocktrack_process_test(process.lockstep_equal.mixed lockstep_equal.sh process 1500
+    multi 60 30 300 fastdds fastdds,cyclonedds)
+  flocktrack_process_test(process.lockstep_equal.cyclone_world lockstep_equal.sh process 1500
+    multi 61 12 200 cyclonedds fastdds)
+endif()
+flocktrack_process_test(process.agent_killed agent_killed.sh process 900 62)
+flocktrack_process_test(process.rogue_participant rogue_participant.sh process 900 63)
+# The paper's full sine run with 120 agent processes.
+flocktrack_process_test(slow.paper_sine_120 paper_sine_120.sh slow 3600 64 ${first_dds})

@@ -1,0 +1,18 @@
+#!/usr/bin/env bash
+# A lock-step distributed run gives exactly the trajectories of `flocktrack sim`.
+# usage: lockstep_equal.sh LAW DOMAIN [AGENTS] [STEPS] [DDS] [AGENT_DDS]
+source "$(dirname "$0")/lib.sh"
+LAW=$1 DOMAIN=$2 AGENTS=${3:-30} STEPS=${4:-300} DDS=${5:-fastdds} AGENT_DDS=${6:-$DDS}
+fresh_work
+timeout 300 "$BIN/flocktrack" sim --scenario "$SRC/scenarios/sine.pbtxt" --law "$LAW" --agents "$AGENTS" \
+  --steps "$STEPS" --out "$WORK/sim" >/dev/null
+timeout 1500 "$BIN/flocktrack" run --scenario "$SRC/scenarios/sine.pbtxt" --law "$LAW" --agents "$AGENTS" \
+  --steps "$STEPS" --domain "$DOMAIN" --dds "$DDS" --agent-dds "$AGENT_DDS" --out "$WORK/run" \
+  || fail "flocktrack run failed; world log: $(tail -5 "$WORK/run/logs/world.log")"
+[ "$(json "$WORK/run/summary.json" "d['completed']")" = True ] || fail "run not completed"
+misses=$(json "$WORK/run/summary.json" "d['neighbour_misses']")
+[ "$misses" = 0 ] || fail "neighbour_misses = $misses"
+cmp "$WORK/sim/final_state.csv" "$WORK/run/final_state.csv" || fail "final_state.csv differs from flocktrack sim"
+cmp "$WORK/sim/metrics.csv" "$WORK/run/metrics.csv" || fail "metrics.csv differs from flocktrack sim"
+echo "PASS: $LAW, $AGENTS agents x $STEPS steps ($DDS world, $AGENT_DDS agents): bit-identical to flocktrack sim," \
+  "steps/s $(json "$WORK/run/summary.json" "round(d['steps_per_s'],1)")"

@@ -1,0 +1,135 @@
+// world::Simulation: one step is the laws of every agent (control()) plus
+// semi-implicit Euler, neighbour lists stay the exact eq. (1) sets, and the
+// run is reproducible bit for bit.
+#include "flocktrack/world/simulation.hpp"
+
+#include <gtest/gtest.h>
+
+#include "flocktrack/common/initial_state.hpp"
+#include "flocktrack/io/scenario.hpp"
+#include "test_files.hpp"
+
+namespace flocktrack::world {
+namespace {
+
+using namespace flocktrack::testing_files;
+
+io::Scenario tiny() { return io::load_scenario_file(source_dir() / "tests/data/tiny.pbtxt"); }
+io::Scenario sine() { return io::load_scenario_file(scenario_path("sine")); }
+
+std::vector<AgentState> initial_of(const io::Scenario& s) {
+  return random_initial_state(s.agents, s.dimensions, s.seed, s.box_lo, s.box_hi);
+}
+
+TEST(Simulation, TinyScenarioIs100Steps) {
+  const io::Scenario s = tiny();
+  EXPECT_EQ(s.agents, 8);
+  EXPECT_EQ(s.steps, 100);
+  EXPECT_EQ(s.name, "tiny");
+}
+
+TEST(Simulation, OneStepIsControlThenSemiImplicitEuler) {
+  const io::Scenario s = sine();
+  for (Law law : {Law::NoCom, Law::SingleCom, Law::MultiCom}) {
+    Simulation sim(s, law, initial_of(s));
+    for (int k = 0; k < 5; ++k) sim.step();  // somewhere with nonzero velocities
+    const std::vector<AgentState> before(sim.agents().begin(), sim.agents().end());
+    const TargetState mt = target::state_at(*s.target, sim.time(), s.dt);
+    EXPECT_EQ(sim.target_now().q, mt.q);
+    EXPECT_EQ(sim.target_now().p, mt.p);
+    const NeighbourLists lists = brute_force_neighbours(before, s.params.r);
+    const CentreOfMass com = flock_centre_of_mass(before);
+    sim.step();
+    ASSERT_EQ(sim.agents().size(), before.size());
+    for (std::size_t i = 0; i < before.size(); ++i) {
+      std::vector<AgentState> nbs;
+      for (int j : lists.of(static_cast<int>(i))) nbs.push_back(before[j]);
+      const ControlInput in{before[i], nbs, s.obstacles, mt, &com};
+      const Vec u = control(law, in, s.params, s.gains);
+      const Vec p = before[i].p + u * s.dt;  // p ← p + u·dt
+      const Vec q = before[i].q + p * s.dt;  // q ← q + p·dt
+      EXPECT_EQ(sim.agents()[i].p, p) << law_name(law) << " agent " << i;
+      EXPECT_EQ(sim.agents()[i].q, q) << law_name(law) << " agent " << i;
+    }
+    EXPECT_EQ(sim.step_index(), 6);
+    EXPECT_DOUBLE_EQ(sim.time(), 6 * s.dt);
+  }
+}
+
+TEST(Simulation, NeighbourListsStayExact) {
+  const io::Scenario s = sine();
+  Simulation sim(s, Law::MultiCom, initial_of(s));
+  for (int k = 0; k < 300; ++k) {
+    sim.step();
+    if (k % 50 == 0) {
+      const NeighbourLists want = brute_force_neighbours(sim.agents(), s.params.r);
+      EXPECT_EQ(sim.neighbours().offsets, want.offsets) << k;
+      EXPECT_EQ(sim.neighbours().indices, want.indices) << k;
+    }
+  }
+}
+
+TEST(Simulation, MetricsOfTheCurrentState) {
+  const io::Scenario s = sine();
+  Simulation sim(s, Law::SingleCom, initial_of(s));
+  for (int k = 0; k < 10; ++k) sim.step();
+  const FlockMetrics m = sim.metrics();
+  const FlockMetrics want =
+      measure_flock(sim.agents(), brute_force_neighbours(sim.agents(), s.params.r), s.obstacles,
+                    s.target->position(sim.time()));
+  EXPECT_EQ(m.com, want.com);
+  EXPECT_EQ(m.err, want.err);
+  EXPECT_EQ(m.min_pair_dist, want.min_pair_dist);
+  EXPECT_EQ(m.components, want.components);
+  EXPECT_EQ(m.min_obstacle_clearance, want.min_obstacle_clearance);
+  EXPECT_NEAR(m.err, (flock_centre_of_mass(sim.agents()).q - s.target->position(sim.time())).norm(), 1e-12);
+}
+
+TEST(Simulation, Reproducible) {
+  const io::Scenario s = sine();
+  Simulation a(s, Law::MultiCom, initial_of(s)), b(s, Law::MultiCom, initial_of(s));
+  for (int k = 0; k < 200; ++k) a.step(), b.step();
+  for (std::size_t i = 0; i < a.agents().size(); ++i) {
+    EXPECT_EQ(a.agents()[i].q, b.agents()[i].q);
+    EXPECT_EQ(a.agents()[i].p, b.agents()[i].p);
+  }
+}
+
+TEST(Simulation, AdvanceWithGivenControls) {
+  const io::Scenario s = tiny();
+  Simulation sim(s, Law::NoCom, initial_of(s));
+  std::vector<Vec> u(sim.agents().size(), Vec(1, -2, 0));
+  const AgentState first = sim.agents()[0];
+  sim.advance(u);
+  // p = 0 + (1,−2)·0.002 = (0.002, −0.004); q += p·0.002
+  EXPECT_EQ(sim.agents()[0].p, Vec(1, -2, 0) * s.dt);
+  EXPECT_EQ(sim.agents()[0].q, (first.q + (Vec(1, -2, 0) * s.dt) * s.dt).eval());
+  EXPECT_EQ(sim.step_index(), 1);
+  u.pop_back();
+  EXPECT_THROW(sim.advance(u), std::invalid_argument);
+}
+
+TEST(Simulation, RemoveAgent) {
+  const io::Scenario s = tiny();
+  Simulation sim(s, Law::MultiCom, initial_of(s));
+  sim.remove_agent(3);
+  ASSERT_EQ(sim.agents().size(), 7u);
+  for (const AgentState& a : sim.agents()) EXPECT_NE(a.id, 3);
+  EXPECT_EQ(sim.neighbours().agents(), 7u);
+  sim.remove_agent(42);  // unknown: no-op
+  EXPECT_EQ(sim.agents().size(), 7u);
+  sim.step();
+  EXPECT_EQ(sim.agents().size(), 7u);
+}
+
+TEST(Simulation, RejectsBadInput) {
+  const io::Scenario s = tiny();
+  auto agents = initial_of(s);
+  std::swap(agents[0], agents[1]);
+  EXPECT_THROW(Simulation(s, Law::MultiCom, agents), std::invalid_argument);
+  io::Scenario no_target = io::parse_scenario(s.text, source_dir(), io::TargetLoading::Skip);
+  EXPECT_THROW(Simulation(no_target, Law::MultiCom, initial_of(s)), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace flocktrack::world

@@ -1,0 +1,43 @@
+#include <cstdlib>
+#include <stdexcept>
+#include <string>
+
+#include "flocktrack/fastdds/fastdds_participant.hpp"
+
+namespace flocktrack::transport {
+namespace {
+
+class DiscoveryServerSupport final : public RunSupport {
+ public:
+  DiscoveryServerSupport(std::string address, std::uint16_t port)
+      : locator_(address + ":" + std::to_string(port)), pid_(fastdds::start_discovery_server(address, port)) {}
+  ~DiscoveryServerSupport() override { fastdds::stop_discovery_server(pid_); }
+
+  std::vector<std::pair<std::string, std::string>> environment() const override {
+    return {{"FLOCKTRACK_FASTDDS_DISCOVERY_SERVER", locator_}};
+  }
+  std::string describe() const override {
+    return "Fast DDS discovery server " + locator_ + " (pid " + std::to_string(pid_) + ")";
+  }
+
+ private:
+  std::string locator_;
+  pid_t pid_;
+};
+
+}  // namespace
+
+std::unique_ptr<RunSupport> start_fastdds_run_support(const RunSupportRequest& request) {
+  const char* mode_env = std::getenv("FLOCKTRACK_FASTDDS_DISCOVERY");
+  const std::string mode = mode_env ? mode_env : "auto";
+  if (mode != "auto" && mode != "server" && mode != "peers")
+    throw std::runtime_error("FLOCKTRACK_FASTDDS_DISCOVERY must be auto, server or peers, got '" + mode + "'");
+  if (std::getenv("FLOCKTRACK_FASTDDS_DISCOVERY_SERVER") != nullptr) return nullptr;  // the user's own server
+  const bool wanted = mode == "server" || (mode == "auto" && request.participants > kDiscoveryServerFrom);
+  if (!wanted || request.mixed_vendors) return nullptr;
+  // One server port per domain, so runs on different domains do not share one.
+  const auto port = static_cast<std::uint16_t>(11811 + request.domain_id);
+  return std::make_unique<DiscoveryServerSupport>("127.0.0.1", port);
+}
+
+}  // namespace flocktrack::transport
