@@ -1,1 +1,10 @@
-# benchmarks are added here as they land
+# Benchmarks: executables and scripts that print figures; never timed tests.
+add_subdirectory(engine)
+# Discovery probes, one per vendor (fork/exec N participants with the
+# runtime's endpoint set; see docs/discovery-*.md).
+if("fastdds" IN_LIST FLOCKTRACK_BACKENDS)
+  add_subdirectory(fastdds_discovery)
+endif()
+if("cyclonedds" IN_LIST FLOCKTRACK_BACKENDS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cyclonedds_discovery/CMakeLists.txt)
+  add_subdirectory(cyclonedds_discovery)
+endif()

@@ -49,6 +49,11 @@ x-flocktrack-service: &flocktrack-service
   networks:
     - flock
   stop_grace_period: 30s
+  # Names of the other containers are answered by the engine's embedded DNS;
+  # anything else it would forward from the container to the host's
+  # resolvers. Forward to the container's own loopback instead, so not even
+  # a DNS query leaves the bridge (and failed look-ups fail at once).
+  dns: 127.0.0.1
 
 services:
   world:

@@ -200,7 +200,8 @@ int AgentNode::run(const std::atomic<bool>& stop) {
         return !everyone || static_cast<int>(everyone_states.size()) >= body.alive - 1;
       };
       try {
-        wait_until(complete, options_.neighbour_timeout, "neighbour states");
+        // Step 0 also waits for discovery of every neighbour: as long as joining may take.
+        wait_until(complete, k == 0 ? options_.join_timeout : options_.neighbour_timeout, "neighbour states");
       } catch (const RunFailed&) {
         spdlog::warn("agent {}: step {}: {} of {} neighbour states arrived in time; computing with those", id, k,
                      neighbours.size(), body.expected_neighbours);

@@ -64,9 +64,13 @@ FlockMetrics measure_flock(std::span<const AgentState> agents, const NeighbourLi
 
   m.min_obstacle_clearance = obstacles.empty() ? std::numeric_limits<double>::quiet_NaN()
                                                : std::numeric_limits<double>::infinity();
-  for (const Obstacle& o : obstacles)
-    for (const AgentState& a : agents)
-      m.min_obstacle_clearance = std::min(m.min_obstacle_clearance, (a.q - o.centre).norm() - o.radius);
+  // min over agents of ‖q − y‖ − R is sqrt(min ‖q − y‖²) − R: sqrt and − R
+  // are monotone in floating point too, so one sqrt per obstacle, same bits.
+  for (const Obstacle& o : obstacles) {
+    double nearest_sq = std::numeric_limits<double>::infinity();
+    for (const AgentState& a : agents) nearest_sq = std::min(nearest_sq, (a.q - o.centre).squaredNorm());
+    m.min_obstacle_clearance = std::min(m.min_obstacle_clearance, std::sqrt(nearest_sq) - o.radius);
+  }
   return m;
 }
 

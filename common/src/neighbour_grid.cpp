@@ -37,37 +37,49 @@ void NeighbourGrid::find(std::span<const AgentState> agents, double r, int dimen
     return std::min(dims[d] - 1, static_cast<int>(std::floor((q[d] - lo[d]) / side)));
   };
 
-  // Counting sort of agents by cell; stable, so each cell lists ascending indices.
-  cell_of_.resize(n);
-  cell_start_.assign(cell_count + 1, 0);
+  // Each agent's cell, computed once.
+  cell_xyz_.resize(n);
   for (int i = 0; i < n; ++i) {
     const Vec& q = agents[i].q;
-    const int c = (coord(q, 2) * dims[1] + coord(q, 1)) * dims[0] + coord(q, 0);
-    cell_of_[i] = c;
-    ++cell_start_[c + 1];
+    cell_xyz_[i] = {coord(q, 0), coord(q, 1), coord(q, 2)};
+  }
+
+  // Counting sort of agents by cell; stable, so each cell lists ascending
+  // indices. The positions are copied in that order, so a scan of
+  // neighbouring cells reads contiguous memory.
+  cell_start_.assign(cell_count + 1, 0);
+  for (int i = 0; i < n; ++i) {
+    const auto& [x, y, z] = cell_xyz_[i];
+    ++cell_start_[(z * dims[1] + y) * dims[0] + x + 1];
   }
   for (int c = 0; c < cell_count; ++c) cell_start_[c + 1] += cell_start_[c];
   sorted_.resize(n);
+  sorted_q_.resize(n);
   {
     std::vector<int>& fill = out.offsets;  // borrow as a cursor, reset below
     fill.assign(cell_start_.begin(), cell_start_.end() - 1);
-    for (int i = 0; i < n; ++i) sorted_[fill[cell_of_[i]]++] = i;
+    for (int i = 0; i < n; ++i) {
+      const auto& [x, y, z] = cell_xyz_[i];
+      const int slot = fill[(z * dims[1] + y) * dims[0] + x]++;
+      sorted_[slot] = i;
+      sorted_q_[slot] = agents[i].q;
+    }
   }
 
   out.offsets.assign(n + 1, 0);
   for (int i = 0; i < n; ++i) {
     const Vec& qi = agents[i].q;
-    const int cx = coord(qi, 0), cy = coord(qi, 1), cz = coord(qi, 2);
+    const auto& [cx, cy, cz] = cell_xyz_[i];
+    const int x_lo = std::max(0, cx - 1), x_hi = std::min(dims[0] - 1, cx + 1);
     const std::size_t first = out.indices.size();
     for (int z = std::max(0, cz - 1); z <= std::min(dims[2] - 1, cz + 1); ++z)
-      for (int y = std::max(0, cy - 1); y <= std::min(dims[1] - 1, cy + 1); ++y)
-        for (int x = std::max(0, cx - 1); x <= std::min(dims[0] - 1, cx + 1); ++x) {
-          const int c = (z * dims[1] + y) * dims[0] + x;
-          for (int s = cell_start_[c]; s < cell_start_[c + 1]; ++s) {
-            const int j = sorted_[s];
-            if (j != i && within_range(qi, agents[j].q, r)) out.indices.push_back(j);
-          }
-        }
+      for (int y = std::max(0, cy - 1); y <= std::min(dims[1] - 1, cy + 1); ++y) {
+        // cells x_lo..x_hi of this row are consecutive: one run of candidates
+        const int row = (z * dims[1] + y) * dims[0];
+        const int end = cell_start_[row + x_hi + 1];
+        for (int s = cell_start_[row + x_lo]; s < end; ++s)
+          if (within_range(qi, sorted_q_[s], r) && sorted_[s] != i) out.indices.push_back(sorted_[s]);
+      }
     std::sort(out.indices.begin() + static_cast<std::ptrdiff_t>(first), out.indices.end());
     out.offsets[i + 1] = static_cast<int>(out.indices.size());
   }

@@ -9,5 +9,5 @@ add_test(NAME docker.compose
 set_tests_properties(docker.compose PROPERTIES
   LABELS "docker"
   SKIP_RETURN_CODE 77
-  TIMEOUT 2400
+  TIMEOUT 3000
   RUN_SERIAL TRUE)

@@ -106,7 +106,7 @@ end_step engine
 POOL=${FT_ADDRESS_POOL#base=}; POOL=${POOL%%,*}
 iptables -I DOCKER-USER -s "$POOL" ! -o br-+ -j DROP
 guard_packets() {
-  iptables -L DOCKER-USER -n -v -x | awk -v p="$POOL" '$3 == "DROP" && $8 == p {print $1; exit}'
+  iptables -L DOCKER-USER -n -v -x 2>/dev/null | awk -v p="$POOL" '$3 == "DROP" && $8 == p {print $1; exit}'
 }
 
 # ------------------------------------------------------------ base image
@@ -137,16 +137,23 @@ else
 fi
 
 # ------------------------------------------------------------ project image
+: >"$WORK/image-build.log"
 begin image
-if ! timeout "$T_BUILD" "$DOCKER" build -f "$SRC/docker/Dockerfile" -t "$IMAGE" "$CONTEXT" \
-     >"$WORK/image-build.log" 2>&1; then
-  tail -n 40 "$WORK/image-build.log"
-  echo "FAIL: image build (log: $WORK/image-build.log)"
-  exit 1
-fi
+# Three passes over the same Dockerfile, each stage tagged, so that pruning
+# the dangling images of earlier builds keeps this build's cache (the ~5 min
+# package layer and the compiled tree).
+for stage in deps build runtime; do
+  tag=$IMAGE-$stage; [ "$stage" = runtime ] && tag=$IMAGE
+  if ! timeout "$T_BUILD" "$DOCKER" build -f "$SRC/docker/Dockerfile" --target "$stage" -t "$tag" "$CONTEXT" \
+       >>"$WORK/image-build.log" 2>&1; then
+    tail -n 40 "$WORK/image-build.log"
+    echo "FAIL: image build, stage $stage (log: $WORK/image-build.log)"
+    exit 1
+  fi
+  ft_log "   stage $stage built ($((SECONDS - step_start))s so far)"
+done
 end_step image
 "$DOCKER" image ls "$IMAGE" --format 'image {{.Repository}}:{{.Tag}} {{.Size}}'
-# Dangling layers of earlier builds would pile up in the data root.
 "$DOCKER" image prune -f >/dev/null 2>&1 || true
 
 # ------------------------------------------------------------ compose run
@@ -171,7 +178,7 @@ fi
 leaked=$(guard_packets)
 if [ "${leaked:-0}" != 0 ]; then
   echo "FAIL: $leaked packets from the compose network tried to leave the bridge"
-  iptables -L DOCKER-USER -n -v -x
+  iptables -L DOCKER-USER -n -v -x 2>/dev/null
   exit 1
 fi
 echo "network: no packet left the compose bridge"

@@ -16,6 +16,11 @@
 
 #ifdef FLOCKTRACK_BIN
 
+namespace flocktrack {
+// Test names and messages show the law by name.
+inline void PrintTo(Law law, std::ostream* os) { *os << law_name(law); }
+}  // namespace flocktrack
+
 namespace flocktrack::world {
 namespace {
 

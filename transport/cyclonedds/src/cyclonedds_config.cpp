@@ -38,6 +38,7 @@ std::string cyclonedds_config_xml(const ParticipantConfig& config) {
   // index on every peer, so the range is as small as the run allows.
   const int max_index = std::max(9, config.max_participants + 1);
   const bool unicast_discovery = !config.multicast || !config.peers.empty();
+  const bool loopback = config.interface_address == "127.0.0.1" || config.interface_address == "lo";
 
   std::ostringstream x;
   x << "<CycloneDDS><Domain Id=\"any\">";
@@ -49,6 +50,10 @@ std::string cyclonedds_config_xml(const ParticipantConfig& config) {
       << xml_escape(config.interface_address) << "\"/></Interfaces>";
   }
   x << "<AllowMulticast>" << (config.multicast ? "true" : "false") << "</AllowMulticast>";
+  // Loopback's MTU is 64 KiB: let retransmits (how the discovery history
+  // reaches a new peer) pack a whole message instead of 1456 bytes. Other
+  // interfaces keep the default, which avoids IP fragmentation.
+  if (loopback) x << "<MaxRexmitMessageSize>14720B</MaxRexmitMessageSize>";
   x << "</General>";
 
   x << "<Discovery>";
@@ -63,14 +68,24 @@ std::string cyclonedds_config_xml(const ParticipantConfig& config) {
     }
     x << "</Peers>";
   }
-  // Periodic SPDP re-announcements repair participant announcements lost in
-  // the start-up burst (receive-buffer overflow) long before the 30 s default.
-  x << "<SPDPInterval>2s</SPDPInterval>";
-  // A saturated 2-core machine must not expire leases of live participants.
+  // Periodic participant announcements go to every participant index of
+  // every peer: (max_index + 1) datagrams per participant per interval. Keep
+  // Cyclone's 30 s; a shorter interval (2 s was tried) multiplied the
+  // receive-buffer drops at n = 120 instead of repairing them.
+  x << "<SPDPInterval>30s</SPDPInterval>";
+  // A saturated 2-core machine must not expire leases of live participants
+  // (the world has its own per-step deadline for dead agents).
   x << "<LeaseDuration>30s</LeaseDuration>";
   x << "</Discovery>";
 
   x << "<Internal>";
+  // Without multicast a heartbeat goes to every matched reader one by one;
+  // with 120 peers and 5 reliable built-in writers each, the 100 ms default
+  // turned discovery into a heartbeat/ACKNACK storm that never converged.
+  x << "<HeartbeatInterval>1s</HeartbeatInterval>";
+  // One receive thread instead of one per socket: fewer threads and wake-ups
+  // for 120 processes on 2 cores.
+  x << "<MultipleReceiveThreads>false</MultipleReceiveThreads>";
   // Discovery at n = 120 arrives as a burst; the kernel caps at
   // net.core.rmem_max (4 MiB here), Cyclone takes what it gets above 'min'.
   x << "<SocketReceiveBufferSize min=\"default\" max=\"4MiB\"/>";

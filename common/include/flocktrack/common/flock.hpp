@@ -19,7 +19,8 @@ struct FlockModel {
 };
 
 // u for every agent. `agents` sorted by ascending id; `neighbours` from
-// NeighbourGrid::find on the same array. `scratch` is reused between calls.
+// NeighbourGrid::find on the same array. Bit-identical to control() for each
+// agent. `scratch` is reused between calls (it holds the per-agent α sums).
 void compute_controls(const FlockModel& model, std::span<const AgentState> agents, const NeighbourLists& neighbours,
                       const TargetState& target, std::vector<Vec>& u, std::vector<AgentState>& scratch);
 

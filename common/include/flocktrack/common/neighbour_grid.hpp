@@ -2,6 +2,7 @@
 // agent looks only at the 3^m cells around its own. O(n·k) per step.
 #pragma once
 
+#include <array>
 #include <span>
 #include <vector>
 
@@ -30,9 +31,10 @@ class NeighbourGrid {
   void find(std::span<const AgentState> agents, double r, int dimensions, NeighbourLists& out);
 
  private:
-  std::vector<int> cell_of_;
-  std::vector<int> cell_start_;
-  std::vector<int> sorted_;
+  std::vector<std::array<int, 3>> cell_xyz_;  // each agent's cell coordinates
+  std::vector<int> cell_start_;               // agents of cell c: sorted_[cell_start_[c] .. cell_start_[c + 1])
+  std::vector<int> sorted_;                   // agent indices by cell
+  std::vector<Vec> sorted_q_;                 // their positions, in the same order
 };
 
 // The same sets by brute force, O(n²): the test oracle.
