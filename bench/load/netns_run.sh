@@ -290,13 +290,48 @@ read_hosts() {  # read_hosts FILE: "name ns address rx_bytes tx_bytes rx_packets
     echo "$(host_name $h) $ns $(addr $h) $(ip netns exec "$ns" cat $s/rx_bytes $s/tx_bytes $s/rx_packets $s/tx_packets | tr '\n' ' ')" >> "$1"
   done
 }
-read_bridge() {  # read_bridge FILE: the bridge side in one go (its tx is the host's rx)
-  ip netns exec "$BR" sh -c 'cd /sys/class/net && for d in v*; do s=$d/statistics; echo $d $(cat $s/tx_bytes $s/rx_bytes $s/tx_packets $s/rx_packets); done' > "$1"
-}
-last_step() { tail -n 1 "$LOGS/world.out" 2> /dev/null | awk '$1 == "progress" {print $2; exit} END {}' ; }
+# The steady window: a sampler in the bridge namespace reads every bridge
+# port's counters every 50 ms with the world's last progress step (its tx is
+# the host's rx), one process for the whole run: logs/wire-series.txt.
+cat > "$TMPD/sampler.py" <<'PY'
+import os, sys, time
+world_out, out_path = sys.argv[1], sys.argv[2]
+ports = sorted(p for p in os.listdir("/sys/class/net") if p.startswith("v"))
+names = ("tx_bytes", "rx_bytes", "tx_packets", "rx_packets")  # bridge side: tx = into the host
+fds = [[os.open(f"/sys/class/net/{p}/statistics/{n}", os.O_RDONLY) for n in names] for p in ports]
+
+def step():
+    try:
+        with open(world_out, "rb") as f:
+            f.seek(0, 2)
+            f.seek(max(0, f.tell() - 256))
+            lines = f.read().split(b"\n")[:-1]  # the last piece is empty or incomplete
+    except OSError:
+        return -1
+    for line in reversed(lines):
+        w = line.split()
+        if len(w) >= 4 and w[0] == b"progress":
+            return int(w[1])
+    return -1
+
+with open(out_path, "w") as out:
+    out.write("# time step " + " ".join(f"{p}:{n}" for p in ports for n in names) + "\n")
+    while True:
+        s1 = step()
+        vals = [os.pread(fd, 32, 0).strip().decode() for row in fds for fd in row]
+        if step() == s1:
+            out.write(f"{time.monotonic():.3f} {s1} {' '.join(vals)}\n")
+            out.flush()
+        time.sleep(0.05)
+PY
+last_step() { tail -n 1 "$LOGS/world.out" 2> /dev/null | awk '$1 == "progress" {print $2}'; }
 
 # ---- the run -----------------------------------------------------------------
 read_hosts "$TMPD/before.txt"
+: > "$LOGS/world.out"
+ip netns exec "$BR" python3 "$TMPD/sampler.py" "$LOGS/world.out" "$LOGS/wire-series.txt" < /dev/null 2> "$LOGS/sampler.log" &
+PIDS+=($!)
+echo "sampler $!" >> "$LOGS/pids.txt"
 started=$(date +%s)
 log "$AGENTS agents, $LAW, $DDS ($DISCOVERY discovery) on domain $DOMAIN, $STEPS steps, logs in $LOGS"
 env $(host_env 0) ip netns exec "$(host_ns 0)" "$WORLD_EXE" --scenario "$SCENARIO" --law "$LAW" --agents "$AGENTS" \
@@ -317,28 +352,16 @@ for ((i = 0; i < AGENTS; i++)); do
   [ "$STAGGER_MS" -gt 0 ] && sleep "$STAGGER_S"
 done
 
-# Wait for the world; snapshot the bridge side once stepping is under way
-# (step >= K/10, at least 1) and again at the last step before done.
-steady_from=$(( STEPS / 10 > 1 ? STEPS / 10 : 1 ))
-[ "$steady_from" -ge "$STEPS" ] && steady_from=0
-S_A="" S_B="" last_report=$started timed_out=0
+# Wait for the world (bounded by --timeout).
+last_report=$started timed_out=0
 while kill -0 "$WORLD_PID" 2> /dev/null; do
   now=$(date +%s)
   if [ $((now - started)) -ge "$TIMEOUT" ]; then timed_out=1; break; fi
-  step=$(last_step)
-  if [ -n "$step" ]; then
-    if [ -z "$S_A" ] && [ "$steady_from" -gt 0 ] && [ "$step" -ge "$steady_from" ] && [ "$step" -lt "$STEPS" ]; then
-      read_bridge "$TMPD/steady_a.txt"; S_A=$step
-    fi
-    if [ -n "$S_A" ] && [ -z "$S_B" ] && [ "$step" -ge $((STEPS - 1)) ]; then
-      read_bridge "$TMPD/steady_b.txt"; S_B=$step
-    fi
-  fi
   if [ $((now - last_report)) -ge 15 ]; then
-    log "$((now - started)) s: step ${step:-0}/$STEPS"
+    log "$((now - started)) s: step $(last_step)/$STEPS"
     last_report=$now
   fi
-  sleep 0.1
+  sleep 0.2
 done
 WORLD_RC=0
 if [ $timed_out = 1 ]; then
@@ -362,9 +385,9 @@ read_hosts "$TMPD/after.txt"
 
 # ---- wire.json ---------------------------------------------------------------
 python3 - "$TMPD" "$OUT" "$AGENTS" "$LAW" "$STEPS" "$DDS" "$DISCOVERY" "$DOMAIN" "$WORLD_RC" "$wall" \
-  "${S_A:-}" "${S_B:-}" "$IFACE" <<'PY'
+  "$LOGS/wire-series.txt" "$IFACE" <<'PY'
 import json, os, sys
-tmp, out, n, law, steps, dds, discovery, domain, world_rc, wall, s_a, s_b, iface = sys.argv[1:]
+tmp, out, n, law, steps, dds, discovery, domain, world_rc, wall, series, iface = sys.argv[1:]
 n, steps, domain, world_rc, wall = int(n), int(steps), int(domain), int(world_rc), int(wall)
 KEYS = ("rx_bytes", "tx_bytes", "rx_packets", "tx_packets")
 
@@ -408,20 +431,29 @@ w = {
     "agents_total": {k: sum(a[k] for a in agents) for k in KEYS},
     "hosts": per_host,
 }
-# Steady window: bridge-side counters between two steps of the stepping phase
-# (no discovery, join or teardown). The bridge port's tx is the host's rx.
-if s_a and s_b and int(s_b) > int(s_a):
-    def bridge(path):
-        rows = {}
-        for line in open(path):
-            f = line.split()
-            rows[f[0]] = dict(zip(KEYS, map(int, f[1:5])))
-        return rows
-    ba, bb = bridge(os.path.join(tmp, "steady_a.txt")), bridge(os.path.join(tmp, "steady_b.txt"))
-    k = int(s_b) - int(s_a)
-    ag = [{key: bb[p][key] - ba[p][key] for key in KEYS} for p in bb if p.startswith("va")]
-    wd = {key: bb["vw"][key] - ba["vw"][key] for key in KEYS}
-    w["steady"] = {"from_step": int(s_a), "to_step": int(s_b),
+# Steady window: bridge-side samples between two steps of the stepping phase
+# (no discovery, join or teardown): the first sample at step >= K/10 and the
+# last one before step K.
+samples = []
+if os.path.exists(series):
+    with open(series) as f:
+        cols = f.readline().split()[3:]
+        for line in f:
+            v = line.split()
+            if len(v) == len(cols) + 2:
+                samples.append((int(v[1]), dict(zip(cols, map(int, v[2:])))))
+lo = max(1, steps // 10)
+first = next((s for s in samples if lo <= s[0] < steps), None)
+last = next((s for s in reversed(samples) if s[0] < steps), None)
+if first and last and last[0] > first[0]:
+    k = last[0] - first[0]
+    ports = sorted({c.split(":")[0] for c in cols})
+    def delta(p, key):
+        return last[1][f"{p}:{key}"] - first[1][f"{p}:{key}"]
+    bridge_keys = {"rx_bytes": "tx_bytes", "tx_bytes": "rx_bytes", "rx_packets": "tx_packets", "tx_packets": "rx_packets"}
+    ag = [{key: delta(p, bridge_keys[key]) for key in KEYS} for p in ports if p.startswith("va")]
+    wd = {key: delta("vw", bridge_keys[key]) for key in KEYS}
+    w["steady"] = {"from_step": first[0], "to_step": last[0],
                    "wire_bytes_rx_per_agent_step": per_agent_step("rx_bytes", ag, k),
                    "wire_bytes_tx_per_agent_step": per_agent_step("tx_bytes", ag, k),
                    "wire_packets_rx_per_agent_step": per_agent_step("rx_packets", ag, k),
@@ -453,7 +485,8 @@ line = (f"wire rx {fmt(w['wire_bytes_rx_per_agent_step'])} B, tx {fmt(w['wire_by
 if "payload_bytes_rx_per_agent_step" in w:
     line += f"; payload rx {fmt(w['payload_bytes_rx_per_agent_step'])} B (x{w['wire_over_payload_rx']:.1f})"
 if "steady" in w:
-    line += f"; steady (steps {s_a}-{s_b}) rx {fmt(w['steady']['wire_bytes_rx_per_agent_step'])} B"
+    line += (f"; steady (steps {w['steady']['from_step']}-{w['steady']['to_step']}) "
+             f"rx {fmt(w['steady']['wire_bytes_rx_per_agent_step'])} B")
 print(f"netns_run.sh: {line}", file=sys.stderr)
 PY
 py_rc=$?

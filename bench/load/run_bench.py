@@ -13,10 +13,19 @@ Checks the issue's targets and prints them: Multi-CoM and No-CoM samples
 = n - 1. Writes a CSV and a PNG plot.
 
   bench/load/run_bench.py [--build build] [--ns 15,30,60,120,240] [--laws nocom,single,multi]
-                          [--steps 200] [--dds fastdds] [--out bench-out/load.csv]
+                          [--steps 200] [--dds fastdds] [--out bench-out/load.csv] [--wire]
+
+--wire (root only) runs every (n, law) a second time with bench/load/netns_run.sh,
+the world and each agent in a network namespace of its own, and fills
+wire_bytes_per_agent_step: bytes received on the agents' interfaces per agent per
+step, over the whole run (discovery and join included), and adds
+wire_bytes_steady_per_agent_step: the same during the stepping only.
+See docs/wire-bytes.md.
 """
 import argparse
+import json
 import os
+import subprocess
 import sys
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "lib"))
@@ -30,6 +39,30 @@ def steps_for(n, law, base):
     if n >= 240:
         return max(50, base // 2)
     return base
+
+
+NETNS_RUN = os.path.join(os.path.dirname(os.path.abspath(__file__)), "netns_run.sh")
+
+
+def wire_run(args, law, n, steps, domain):
+    """Runs one case in network namespaces; returns wire.json (dict) or None on failure."""
+    out = os.path.join(os.path.dirname(args.out) or ".", f"wire-{args.dds}-{law}-{n}")
+    cmd = [NETNS_RUN, "--agents", str(n), "--law", law, "--steps", str(steps), "--dds", args.dds,
+           "--out", out, "--build", args.build, "--scenario", args.scenario, "--domain", str(domain),
+           "--timeout", "3000"]
+    print(f"bench: {' '.join(cmd)}", file=sys.stderr, flush=True)
+    try:
+        proc = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, timeout=3600)
+    except subprocess.TimeoutExpired:
+        print(f"bench: n={n} {law}: netns run timed out", file=sys.stderr)
+        return None
+    path = os.path.join(out, "wire.json")
+    if proc.returncode != 0 or not os.path.exists(path):
+        print(proc.stdout[-2000:], file=sys.stderr)
+        print(f"bench: n={n} {law}: netns run failed (exit {proc.returncode})", file=sys.stderr)
+        return None
+    with open(path) as f:
+        return json.load(f)
 
 
 def check_targets(rows):
@@ -97,8 +130,13 @@ def main():
     ap.add_argument("--dds", default="fastdds")
     ap.add_argument("--domain", type=int, default=170)
     ap.add_argument("--out", default="bench-out/load.csv")
+    ap.add_argument("--wire", action="store_true",
+                    help="also run each case in network namespaces (bench/load/netns_run.sh, root only) and fill "
+                         "wire_bytes_per_agent_step")
     args = ap.parse_args()
     exe = flocktrack_runs.find_bin(args.build)
+    if args.wire and os.geteuid() != 0:
+        sys.exit("bench: --wire creates network namespaces and must run as root")
 
     rows = []
     domain = args.domain
@@ -113,7 +151,7 @@ def main():
                 continue
             finally:
                 domain = domain + 1 if domain < 230 else 1
-            rows.append({
+            row = {
                 "n": n, "law": law, "dds": args.dds, "steps": s["steps"],
                 "state_rx_per_agent_step_mean": s["neighbour_samples_rx_per_agent_step"]["mean"],
                 "state_rx_per_agent_step_p95": s["neighbour_samples_rx_per_agent_step"]["p95"],
@@ -123,7 +161,13 @@ def main():
                 "discovery_events": s["discovery_events"],
                 "neighbour_misses": s["neighbour_misses"],
                 "wall_s": round(wall, 1),
-            })
+            }
+            if args.wire:
+                w = wire_run(args, law, n, steps, domain)
+                row["wire_bytes_per_agent_step"] = w["wire_bytes_rx_per_agent_step"] if w else ""
+                steady = (w or {}).get("steady")
+                row["wire_bytes_steady_per_agent_step"] = steady["wire_bytes_rx_per_agent_step"] if steady else ""
+            rows.append(row)
     if not rows:
         sys.exit("bench: no run completed")
     flocktrack_runs.write_csv(args.out, rows)

@@ -8,6 +8,39 @@
 namespace flocktrack {
 
 void NeighbourGrid::find(std::span<const AgentState> agents, double r, int dimensions, NeighbourLists& out) {
+  if (!candidates_still_valid(agents, r, dimensions)) {
+    search(agents, r * (1.0 + kSkin), dimensions, candidates_);
+    built_q_.resize(agents.size());
+    for (std::size_t i = 0; i < agents.size(); ++i) built_q_[i] = agents[i].q;
+    built_r_ = r;
+    built_dimensions_ = dimensions;
+  }
+  // The exact test on the candidates; they are ascending, so the lists are too.
+  const int n = static_cast<int>(agents.size());
+  out.offsets.resize(n + 1);
+  out.indices.resize(candidates_.indices.size());  // an upper bound, trimmed below
+  int kept = 0;
+  out.offsets[0] = 0;
+  for (int i = 0; i < n; ++i) {
+    const Vec& qi = agents[i].q;
+    for (int j : candidates_.of(i))
+      if (within_range(qi, agents[j].q, r)) out.indices[kept++] = j;
+    out.offsets[i + 1] = kept;
+  }
+  out.indices.resize(kept);
+}
+
+bool NeighbourGrid::candidates_still_valid(std::span<const AgentState> agents, double r, int dimensions) const {
+  if (r != built_r_ || dimensions != built_dimensions_ || agents.size() != built_q_.size()) return false;
+  // A pair now within r was within r + 2·0.45·skin at the rebuild, inside the
+  // list's r + skin with a margin far beyond any rounding.
+  const double max_move = 0.45 * kSkin * r;
+  for (std::size_t i = 0; i < agents.size(); ++i)
+    if (!((agents[i].q - built_q_[i]).squaredNorm() <= max_move * max_move)) return false;  // NaN: rebuild too
+  return true;
+}
+
+void NeighbourGrid::search(std::span<const AgentState> agents, double reach, int dimensions, NeighbourLists& out) {
   const int n = static_cast<int>(agents.size());
   out.offsets.assign(n + 1, 0);
   out.indices.clear();
@@ -19,9 +52,9 @@ void NeighbourGrid::find(std::span<const AgentState> agents, double r, int dimen
     lo = lo.cwiseMin(a.q);
     hi = hi.cwiseMax(a.q);
   }
-  // Cells of side >= r. A spread-out flock would need a huge dense grid, so
+  // Cells of side >= reach. A spread-out flock would need a huge dense grid, so
   // cap the cell count near 4n by growing the side (more candidates, same result).
-  double side = r;
+  double side = reach;
   const double max_cells = 4.0 * n + 64.0;
   for (;;) {
     double cells = 1.0;
@@ -78,7 +111,7 @@ void NeighbourGrid::find(std::span<const AgentState> agents, double r, int dimen
         const int row = (z * dims[1] + y) * dims[0];
         const int end = cell_start_[row + x_hi + 1];
         for (int s = cell_start_[row + x_lo]; s < end; ++s)
-          if (within_range(qi, sorted_q_[s], r) && sorted_[s] != i) out.indices.push_back(sorted_[s]);
+          if (within_range(qi, sorted_q_[s], reach) && sorted_[s] != i) out.indices.push_back(sorted_[s]);
       }
     std::sort(out.indices.begin() + static_cast<std::ptrdiff_t>(first), out.indices.end());
     out.offsets[i + 1] = static_cast<int>(out.indices.size());

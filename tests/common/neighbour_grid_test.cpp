@@ -141,6 +141,43 @@ TEST(NeighbourGrid, RandomRangesAndDensities) {
   }
 }
 
+TEST(NeighbourGrid, ReusedAcrossMovingStates) {
+  // The grid keeps a Verlet list between calls; whatever the motion (tiny
+  // steps, steps just over the skin, jumps, a changed r or agent count), each
+  // call must still give exactly the eq. (1) sets.
+  for (int dims : {2, 3}) {
+    std::mt19937_64 rng(1234 + dims);
+    std::normal_distribution<double> jitter(0.0, 1.0);
+    auto agents = uniform(8, 400, dims, 0, 120);
+    NeighbourGrid grid;
+    for (int step = 0; step < 200; ++step) {
+      const double scale = step % 37 == 0 ? 30.0 : step % 11 == 0 ? 0.8 : 0.05;
+      for (auto& a : agents)
+        for (int d = 0; d < dims; ++d) a.q[d] += scale * jitter(rng);
+      const double r = step < 150 ? 9.0 : 7.0;
+      if (step == 100) agents.pop_back();
+      NeighbourLists lists;
+      grid.find(agents, r, dims, lists);
+      const NeighbourLists want = brute_force_neighbours(agents, r);
+      ASSERT_EQ(lists.offsets, want.offsets) << "dims " << dims << " step " << step;
+      ASSERT_EQ(lists.indices, want.indices) << "dims " << dims << " step " << step;
+    }
+  }
+}
+
+TEST(NeighbourGrid, ReusedOnUnrelatedStates) {
+  // One grid, different flocks of the same size one after the other.
+  NeighbourGrid grid;
+  for (std::uint64_t seed = 0; seed < 10; ++seed) {
+    const auto agents = uniform(seed, 150, 2, 0, 60);
+    NeighbourLists lists;
+    grid.find(agents, 9.0, 2, lists);
+    const NeighbourLists want = brute_force_neighbours(agents, 9.0);
+    EXPECT_EQ(lists.offsets, want.offsets);
+    EXPECT_EQ(lists.indices, want.indices);
+  }
+}
+
 TEST(NeighbourGrid, Empty) {
   NeighbourGrid grid;
   NeighbourLists lists;

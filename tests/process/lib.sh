@@ -30,9 +30,27 @@ print(f"frames={frames} end={1 if last_tag == 4 else 0}")
 PY
 }
 
-# Fails if any UDP socket of the given PIDs is bound to a non-loopback address.
+# Fails if any UDP socket of the given PIDs is bound to an address other than
+# loopback. With ALLOW_ANY=1, wildcard (0.0.0.0) receive sockets pass: Cyclone
+# DDS 0.10 cannot bind its receive sockets to 127.0.0.1 (it sends only from
+# 127.0.0.1 to 127.0.0.1 peers; the eth0 capture below checks that).
 check_loopback_only() {
-  local pids="$1" bad
-  bad=$(ss -uanp 2>/dev/null | grep -E "pid=($pids)," | awk '{print $4}' | grep -vE '^(127\.|\[::1\]|\[::ffff:127\.)' || true)
+  local pids="$1" allowed='^(127\.|\[::1\]|\[::ffff:127\.)' bad
+  [ "${ALLOW_ANY:-0}" = 1 ] && allowed='^(127\.|\[::1\]|\[::ffff:127\.|0\.0\.0\.0:|\*:)'
+  bad=$(ss -uanp 2>/dev/null | grep -E "pid=($pids)," | awk '{print $4}' | grep -vE "$allowed" || true)
   [ -z "$bad" ] || fail "sockets bound outside loopback: $bad"
+}
+
+# start_capture IFACE FILTER: counts packets matching FILTER on IFACE until
+# stop_capture; prints nothing. Needs tcpdump (scripts/setup.sh installs it).
+start_capture() {
+  CAPTURE_OUT="$WORK/capture.txt"
+  tcpdump -i "$1" -n -l -p "$2" > "$CAPTURE_OUT" 2> "$WORK/capture.err" &
+  CAPTURE_PID=$!
+  sleep 1
+}
+stop_capture() {  # prints the number of packets seen
+  kill "$CAPTURE_PID" 2>/dev/null || true
+  wait "$CAPTURE_PID" 2>/dev/null || true
+  grep -c . "$CAPTURE_OUT" || true
 }

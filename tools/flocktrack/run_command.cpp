@@ -121,6 +121,7 @@ int run_command(int argc, const char* const* argv, const char*) {
       .option("join-timeout", "SECONDS", "how long the world waits for all agents", "120")
       .option("agent-timeout", "SECONDS", "drop an agent whose control is this late", "5")
       .option("stagger-ms", "MS", "pause between agent starts", "10")
+      .option("wave", "K", "start agents K at a time, each wave once the previous one has joined (0: all at once)", "0")
       .option("snapshot-every", "K", "write every agent's state every K steps", "50");
 
   io::Scenario scenario;
@@ -209,13 +210,43 @@ int run_command(int argc, const char* const* argv, const char*) {
     return 1;
   }
   fcntl(world_out[0], F_SETFD, FD_CLOEXEC);
+  // The world's stdout: "joined k n" and "progress step steps alive" lines.
+  std::string buffer;
+  int joined = 0, alive = agents;
+  auto read_world_lines = [&](int timeout_ms, auto on_progress) {
+    pollfd pfd{world_out[0], POLLIN, 0};
+    if (poll(&pfd, 1, timeout_ms) <= 0) return;
+    char chunk[4096];
+    const ssize_t got = read(world_out[0], chunk, sizeof chunk);
+    if (got > 0) buffer.append(chunk, static_cast<std::size_t>(got));
+    for (std::size_t nl; (nl = buffer.find('\n')) != std::string::npos; buffer.erase(0, nl + 1)) {
+      std::istringstream line(buffer.substr(0, nl));
+      std::string word;
+      int a = 0, b = 0;
+      line >> word >> a >> b;
+      if (word == "joined") joined = a;
+      if (word == "progress" && line >> alive) on_progress(a);
+    }
+  };
+  const auto join_deadline_s = cl.get_int("join-timeout", 1, 86400);
+  auto wait_for_joins = [&](int count) {
+    const auto until = Clock::now() + std::chrono::seconds(join_deadline_s);
+    while (joined < count && Clock::now() < until && !stop.load()) {
+      read_world_lines(200, [](int) {});
+      reap(children);
+      if (children[0].exit_code >= 0) throw std::runtime_error("the world exited while agents were joining");
+    }
+    std::cerr << "flocktrack run: " << joined << " of " << agents << " agents joined\n";
+  };
   const auto start = Clock::now();
   std::cerr << "flocktrack run: " << agents << " agents, " << law << ", " << dds << " on domain " << domain
             << ", logs in " << logs.string() << "\n";
   try {
     children.push_back({spawn(world_args, logs / "world.log", world_out[1]), "world"});
     close(world_out[1]);
+    const int wave = static_cast<int>(cl.get_int("wave", 0, 10000));
     for (int i = 0; i < agents && !stop.load(); ++i) {
+      if (wave > 0 && i > 0 && i % wave == 0) wait_for_joins(i);
       const std::string vendor = agent_dds[i % agent_dds.size()];
       const std::vector<std::string> args = {sibling("flocktrack-agent").string(), "--dds", vendor, "--domain",
                                              std::to_string(domain), "--max-participants", std::to_string(agents + 10),
@@ -237,8 +268,6 @@ int run_command(int argc, const char* const* argv, const char*) {
 
   // Follow the world's progress lines until it exits.
   Progress progress(scenario.steps);
-  std::string buffer;
-  int alive = agents;
   bool interrupted = false;
   while (children[0].exit_code < 0) {
     if (stop.load() && !interrupted) {
@@ -247,19 +276,7 @@ int run_command(int argc, const char* const* argv, const char*) {
       stop_all(children, std::chrono::milliseconds(3000));
       break;
     }
-    pollfd pfd{world_out[0], POLLIN, 0};
-    if (poll(&pfd, 1, 200) > 0) {
-      char chunk[4096];
-      const ssize_t got = read(world_out[0], chunk, sizeof chunk);
-      if (got > 0) buffer.append(chunk, static_cast<std::size_t>(got));
-      for (std::size_t nl; (nl = buffer.find('\n')) != std::string::npos; buffer.erase(0, nl + 1)) {
-        std::istringstream line(buffer.substr(0, nl));
-        std::string word;
-        int step = 0, total = 0;
-        if (line >> word >> step >> total >> alive && word == "progress")
-          progress.update(step, "agents alive " + std::to_string(alive));
-      }
-    }
+    read_world_lines(200, [&](int step) { progress.update(step, "agents alive " + std::to_string(alive)); });
     reap(children);
   }
   progress.finish();

@@ -82,6 +82,10 @@ int WorldNode::run(const std::atomic<bool>& stop) {
       body_writers[id] = p.create_writer<Body>({"a" + std::to_string(id)});
       assignment_writer->write({j.token, id});
       spdlog::info("world: agent pid {} on {} is id {} ({}/{})", j.pid, j.host, id, id + 1, n);
+      if (options_.progress_lines) {
+        std::printf("joined %d %d\n", id + 1, n);
+        std::fflush(stdout);
+      }
     }
   }
   spdlog::info("world: all {} agents joined in {:.2f} s", n, seconds_since(run_start));

@@ -1,5 +1,11 @@
 // α-neighbour search with a uniform grid of cells of side >= r, so each
 // agent looks only at the 3^m cells around its own. O(n·k) per step.
+//
+// Between calls the grid keeps a Verlet list: every pair within r + skin at
+// its last rebuild. While no agent has moved more than 0.45·skin since, every
+// pair now within r is in it, so a call only filters it by the exact test
+// (the result is the same sets as a fresh search). Agents move ~0.1 m a step
+// in the reference scenarios, so the grid is rebuilt only every ~10 steps.
 #pragma once
 
 #include <array>
@@ -31,6 +37,20 @@ class NeighbourGrid {
   void find(std::span<const AgentState> agents, double r, int dimensions, NeighbourLists& out);
 
  private:
+  // Verlet skin as a fraction of r.
+  static constexpr double kSkin = 0.25;
+
+  bool candidates_still_valid(std::span<const AgentState> agents, double r, int dimensions) const;
+  // The grid search proper: every pair within `reach`, into `out`.
+  void search(std::span<const AgentState> agents, double reach, int dimensions, NeighbourLists& out);
+
+  // Verlet list: pairs within r·(1 + kSkin) of the positions at the last rebuild.
+  NeighbourLists candidates_;
+  std::vector<Vec> built_q_;
+  double built_r_ = -1.0;
+  int built_dimensions_ = 0;
+
+  // grid search buffers
   std::vector<std::array<int, 3>> cell_xyz_;  // each agent's cell coordinates
   std::vector<int> cell_start_;               // agents of cell c: sorted_[cell_start_[c] .. cell_start_[c + 1])
   std::vector<int> sorted_;                   // agent indices by cell
