@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include "flocktrack/common/flocking.hpp"
 
@@ -49,6 +51,8 @@ void NeighbourGrid::search(std::span<const AgentState> agents, double reach, int
   const int m = dimensions == 3 ? 3 : 2;
   Vec lo = agents[0].q, hi = agents[0].q;
   for (const AgentState& a : agents) {
+    if (!a.q.allFinite())
+      throw std::invalid_argument("neighbour search: agent " + std::to_string(a.id) + " has a non-finite position");
     lo = lo.cwiseMin(a.q);
     hi = hi.cwiseMax(a.q);
   }

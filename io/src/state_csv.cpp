@@ -1,6 +1,7 @@
 #include "flocktrack/io/state_csv.hpp"
 
 #include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <fstream>
 #include <memory>
@@ -27,13 +28,11 @@ std::string joined(const std::vector<std::string>& v) {
 }
 
 double parse_number(const std::string& cell, const std::string& where) {
-  std::size_t used = 0;
-  double v = 0;
-  try {
-    v = std::stod(cell, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
+  // strtod, not stod: stod throws on underflow, so a subnormal value that
+  // write_state_csv printed would not read back.
+  char* end = nullptr;
+  const double v = cell.empty() ? 0.0 : std::strtod(cell.c_str(), &end);
+  const std::size_t used = cell.empty() ? 0 : static_cast<std::size_t>(end - cell.c_str());
   if (used != cell.size() || cell.empty()) throw CsvError(where + ": '" + cell + "' is not a number");
   if (!std::isfinite(v)) throw CsvError(where + ": value must be finite, got " + cell);
   return v;

@@ -2,6 +2,7 @@
 // ascending ids), which brute_force_neighbours computes in O(n²).
 #include "flocktrack/common/neighbour_grid.hpp"
 
+#include <limits>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -188,3 +189,15 @@ TEST(NeighbourGrid, Empty) {
 
 }  // namespace
 }  // namespace flocktrack
+
+TEST(NeighbourGrid, NonFinitePositionIsAnErrorNotAHang) {
+  using namespace flocktrack;
+  std::vector<AgentState> agents(3);
+  for (int i = 0; i < 3; ++i) agents[i].id = i;
+  agents[1].q.x() = std::numeric_limits<double>::quiet_NaN();
+  NeighbourGrid grid;
+  NeighbourLists lists;
+  EXPECT_THROW(grid.find(agents, 9.0, 2, lists), std::invalid_argument);
+  agents[1].q.x() = std::numeric_limits<double>::infinity();
+  EXPECT_THROW(grid.find(agents, 9.0, 2, lists), std::invalid_argument);
+}

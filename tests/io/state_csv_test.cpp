@@ -63,7 +63,7 @@ TEST(StateCsv, RoundTripBitExact3D) {
 // KNOWN ISSUE (reported): write_state_csv prints a subnormal coordinate
 // (%.17g: "4.9406564584124654e-324") that read_state_csv rejects, because
 // std::stod throws std::out_of_range on underflow. Enable once fixed.
-TEST(StateCsv, DISABLED_SubnormalRoundTrip) {
+TEST(StateCsv, SubnormalRoundTrip) {
   const auto dir = scratch_dir();
   auto agents = awkward_state(4, 2);
   agents[1].q[1] = std::numeric_limits<double>::denorm_min();

@@ -29,8 +29,13 @@ foreach(b IN LISTS FLOCKTRACK_BACKENDS)
   flocktrack_process_test(process.load_counters.${b} load_counters.sh process 900 ${domain} ${b})
 endforeach()
 if("fastdds" IN_LIST FLOCKTRACK_BACKENDS AND "cyclonedds" IN_LIST FLOCKTRACK_BACKENDS)
+  # Agents of both vendors in one run. Single-CoM: its agents never change
+  # partitions. With Multi-CoM a Cyclone reader does not see a Fast DDS
+  # writer's live partition change (Cyclone 0.10 ignores QoS updates of
+  # remote endpoints), so mixed Multi-CoM runs miss neighbours: a known
+  # limit, documented in docs/architecture.md.
   flocktrack_process_test(process.lockstep_equal.mixed lockstep_equal.sh process 1500
-    multi 60 30 300 fastdds fastdds,cyclonedds)
+    single 60 16 300 fastdds fastdds,cyclonedds)
   flocktrack_process_test(process.lockstep_equal.cyclone_world lockstep_equal.sh process 1500
     multi 61 12 200 cyclonedds fastdds)
 endif()

@@ -82,7 +82,10 @@ std::string cyclonedds_config_xml(const ParticipantConfig& config) {
   // Without multicast a heartbeat goes to every matched reader one by one;
   // with 120 peers and 5 reliable built-in writers each, the 100 ms default
   // turned discovery into a heartbeat/ACKNACK storm that never converged.
-  x << "<HeartbeatInterval>1s</HeartbeatInterval>";
+  // Small runs keep the default: the interval is also how soon a late-matched
+  // transient-local reader (a new cell) gets its writer's history, which the
+  // lock-step barrier waits for (1 s made 30-agent steps crawl).
+  x << "<HeartbeatInterval>" << (config.max_participants > 45 ? "1s" : "100ms") << "</HeartbeatInterval>";
   // One receive thread instead of one per socket: fewer threads and wake-ups
   // for 120 processes on 2 cores.
   x << "<MultipleReceiveThreads>false</MultipleReceiveThreads>";
