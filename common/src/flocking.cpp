@@ -12,26 +12,6 @@ double sigma_norm(const Vec& z, double epsilon) {
   return (std::sqrt(1.0 + epsilon * z.squaredNorm()) - 1.0) / epsilon;
 }
 
-double sigma1(double z) { return z / std::sqrt(1.0 + z * z); }
-
-double bump(double z, double h) {
-  if (z >= 0.0 && z < h) return 1.0;
-  if (z >= h && z < 1.0) return 0.5 * (1.0 + std::cos(M_PI * ((z - h) / (1.0 - h))));
-  return 0.0;
-}
-
-double phi(double z, const FlockParams& fp) {
-  return 0.5 * ((fp.a + fp.b) * sigma1(z + fp.c) + (fp.a - fp.b));
-}
-
-double phi_alpha(double z, const FlockParams& fp) {
-  return bump(z / fp.r_alpha, fp.h_alpha) * phi(z - fp.d_alpha, fp);
-}
-
-double phi_beta(double z, const FlockParams& fp) {
-  return bump(z / fp.d_beta, fp.h_beta) * (sigma1(z - fp.d_beta) - 1.0);
-}
-
 Vec n_ij(const Vec& qi, const Vec& qj, double epsilon) {
   const Vec diff = qj - qi;
   return diff / std::sqrt(1.0 + epsilon * diff.squaredNorm());
