@@ -13,9 +13,9 @@ bash scripts/setup.sh
 cmake --preset release
 cmake --build --preset release -j 2
 
-run_label() {
+run_label() {  # anchored: -L is a regular expression, and slow120 must not match slow
   echo "== ctest -L $1"
-  ctest --test-dir build -L "$1" --output-on-failure --no-tests=error "${@:2}"
+  ctest --test-dir build -L "^$1\$" --output-on-failure --no-tests=error "${@:2}"
 }
 run_label unit -j 2
 [ "$fast" = 1 ] && exit 0

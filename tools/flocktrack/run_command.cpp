@@ -121,7 +121,7 @@ int run_command(int argc, const char* const* argv, const char*) {
       .option("join-timeout", "SECONDS", "how long the world waits for all agents", "120")
       .option("agent-timeout", "SECONDS", "drop an agent whose control is this late", "5")
       .option("stagger-ms", "MS", "pause between agent starts", "10")
-      .option("wave", "K", "start agents K at a time, each wave once the previous one has joined (0: all at once)", "0")
+      .option("wave", "K", "start agents K at a time, each wave once the previous one has joined (0: all at once)", "20")
       .option("snapshot-every", "K", "write every agent's state every K steps", "50");
 
   io::Scenario scenario;
