@@ -18,11 +18,7 @@ int main(int argc, char** argv) {
                      "exchanges states with the agents in range and sends its control every step.\n"
                      "Network (env): FLOCKTRACK_DDS_INTERFACE, FLOCKTRACK_DDS_PEERS, FLOCKTRACK_DDS_MULTICAST;\n"
                      "vendor: --dds or FLOCKTRACK_DDS.");
-  cl.option("dds", "VENDOR", "DDS backend: " + [] {
-      std::string s;
-      for (const auto& b : transport::built_backends()) s += (s.empty() ? "" : " | ") + b;
-      return s;
-    }(), transport::default_backend())
+  cl.option("dds", "VENDOR", "DDS backend: " + transport::built_backends_text(), transport::default_backend())
       .option("domain", "D", "DDS domain id", "0")
       .option("max-participants", "N", "participants the run may have (sizes discovery)", "130")
       .option("join-timeout", "SECONDS", "wait this long for the world and an id", "120")

@@ -106,8 +106,7 @@ int run_command(int argc, const char* const* argv, const char*) {
                      "Runs a scenario distributed: one flocktrack-world process and one flocktrack-agent process\n"
                      "per agent, exchanging samples over DDS on this machine (loopback only). Writes the world's\n"
                      "outputs to --out and every process's log to --out/logs.");
-  std::string backends;
-  for (const auto& b : transport::built_backends()) backends += (backends.empty() ? "" : " | ") + b;
+  const std::string backends = transport::built_backends_text();
   cl.option("scenario", "FILE", "scenario file (protobuf text, e.g. scenarios/sine.pbtxt)")
       .option("law", "LAW", "nocom, single or multi", "multi")
       .option("agents", "N", "number of agent processes (default: the scenario's n)")

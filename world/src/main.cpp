@@ -23,7 +23,7 @@ int main(int argc, char** argv) {
       .option("initial", "FILE.csv", "start from this state (id,qx,qy[,qz],px,py[,pz]) instead of the seed")
       .option("steps", "K", "stop after K steps (default: the scenario's duration)")
       .option("out", "DIR", "output folder", "out/world")
-      .option("dds", "VENDOR", "DDS backend", transport::default_backend())
+      .option("dds", "VENDOR", "DDS backend: " + transport::built_backends_text(), transport::default_backend())
       .option("domain", "D", "DDS domain id", "0")
       .option("max-participants", "N", "participants the run may have (sizes discovery; default agents + 10)")
       .option("join-timeout", "SECONDS", "wait this long for all agents to join", "120")

@@ -14,6 +14,9 @@ namespace flocktrack::transport {
 // Names of the backends compiled into this build, e.g. {"fastdds", "cyclonedds"}.
 std::vector<std::string> built_backends();
 
+// The same names joined with " | ", for --help texts and error messages.
+std::string built_backends_text();
+
 // The backend to use when the user names none: $FLOCKTRACK_DDS if set,
 // else the first built one.
 std::string default_backend();
