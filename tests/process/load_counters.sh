@@ -2,9 +2,9 @@
 # The load counters are exact on a scripted run: 3 agents in a line at
 # x = 2, 10, 18 (8 m apart, r = 9): 0-1 and 1-2 are neighbours, 0 and 2 are
 # not. Cells are 4.5 m (x = 2 in cell 0, 10 in cell 2, 18 in cell 4) and an
-# agent subscribes to the cells within r + 3 = 12 m: agent 0 reaches
-# x <= 14 (cells -3..3), agent 2 x >= 6 (cells 1..6), so neither hears the
-# other at all. Own samples are not counted. So per step, by hand:
+# agent subscribes to the cells within r + 1.5 = 10.5 m: agent 0 reaches
+# x <= 12.5 (cells -2..2), agent 2 x >= 7.5 (cells 1..6), so neither hears
+# the other at all. Own samples are not counted. So per step, by hand:
 #   Multi-CoM: received 1 + 2 + 1 = 4 states, used 4, true neighbours 4
 #   Single-CoM: received 2 + 2 + 2 = 6 = n(n - 1), used 4
 # usage: load_counters.sh DOMAIN [DDS]

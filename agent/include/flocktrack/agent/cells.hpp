@@ -13,8 +13,8 @@ namespace flocktrack::agent {
 
 struct CellScheme {
   double side = 4.5;    // cell side; r/2 keeps the heard set within ~2× the true neighbours
-  double margin = 1.0;  // subscribe this far beyond r, so a neighbour is heard before it is in range
-  double slack = 2.0;   // when re-subscribing, cover this much more, so small moves need no change
+  double margin = 0.5;  // subscribe this far beyond r, so a neighbour is heard before it is in range
+  double slack = 1.0;   // when re-subscribing, cover this much more, so small moves need no change
   int dimensions = 2;
 };
 
