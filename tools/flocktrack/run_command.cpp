@@ -118,7 +118,8 @@ int run_command(int argc, const char* const* argv, const char*) {
                                    "fastdds,cyclonedds; default: --dds")
       .option("domain", "D", "DDS domain id (default: derived from this process id, so runs do not collide)")
       .option("join-timeout", "SECONDS", "how long the world waits for all agents", "120")
-      .option("agent-timeout", "SECONDS", "drop an agent whose control is this late", "5")
+      .option("agent-timeout", "SECONDS",
+              "drop an agent whose control is this late; agents wait 0.4 of it for neighbour states", "10")
       .option("stagger-ms", "MS", "pause between agent starts", "10")
       .option("wave", "K", "start agents K at a time, each wave once the previous one has joined (0: all at once)", "20")
       .option("snapshot-every", "K", "write every agent's state every K steps", "50");
@@ -247,9 +248,12 @@ int run_command(int argc, const char* const* argv, const char*) {
     for (int i = 0; i < agents && !stop.load(); ++i) {
       if (wave > 0 && i > 0 && i % wave == 0) wait_for_joins(i);
       const std::string vendor = agent_dds[i % agent_dds.size()];
+      // Agents give up on a neighbour well before the world gives up on them,
+      // so a dead agent does not get its neighbours dropped too.
       const std::vector<std::string> args = {sibling("flocktrack-agent").string(), "--dds", vendor, "--domain",
                                              std::to_string(domain), "--max-participants", std::to_string(agents + 10),
-                                             "--join-timeout", cl.get("join-timeout")};
+                                             "--join-timeout", cl.get("join-timeout"), "--neighbour-timeout",
+                                             std::to_string(0.4 * cl.get_double("agent-timeout"))};
       children.push_back({spawn(args, logs / ("agent-" + std::to_string(i) + ".log"), -1), "agent-" + std::to_string(i)});
       if (stagger_ms > 0) std::this_thread::sleep_for(std::chrono::milliseconds(stagger_ms));
     }
