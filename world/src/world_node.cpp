@@ -146,7 +146,9 @@ int WorldNode::run(const std::atomic<bool>& stop) {
           if (!finite(c.u)) spdlog::warn("world: rejected a non-finite control from id {}", c.id);
           continue;
         }
-        const bool is_alive = std::any_of(agents.begin(), agents.end(), [&](const AgentState& a) { return a.id == c.id; });
+        // agents are in ascending id order (Simulation keeps them so).
+        const bool is_alive = std::binary_search(agents.begin(), agents.end(), AgentState{c.id},
+                                                 [](const AgentState& a, const AgentState& b) { return a.id < b.id; });
         if (is_alive) controls[c.id] = c;
       }
     }
@@ -184,7 +186,8 @@ int WorldNode::run(const std::atomic<bool>& stop) {
 
     u.clear();
     for (const AgentState& a : agents)
-      if (controls.count(a.id)) u.push_back(Vec(controls[a.id].u[0], controls[a.id].u[1], controls[a.id].u[2]));
+      if (const auto it = controls.find(a.id); it != controls.end())
+        u.push_back(Vec(it->second.u[0], it->second.u[1], it->second.u[2]));
     if (!silent.empty()) {
       // Integrate only the agents that answered; the silent ones leave the flock.
       for (int id : silent) {
