@@ -1,6 +1,7 @@
 # flocktrack::agent — one sensor as a process; flocktrack-agent.
 add_library(flocktrack_agent
   src/cells.cpp
+  src/state_exchange.cpp
   src/agent_node.cpp
 )
 add_library(flocktrack::agent ALIAS flocktrack_agent)

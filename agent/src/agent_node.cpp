@@ -9,6 +9,7 @@
 #include <random>
 #include <set>
 
+#include "flocktrack/agent/state_exchange.hpp"
 #include "flocktrack/common/control_law.hpp"
 #include "flocktrack/common/flocking.hpp"
 #include "flocktrack/io/scenario.hpp"
@@ -116,10 +117,7 @@ int AgentNode::run(const std::atomic<bool>& stop) {
     CellScheme cells = options_.cells;
     cells.dimensions = scenario.dimensions;
     const bool everyone = *law == Law::SingleCom;  // Single-CoM hears all agents, on purpose
-    Subscription subscription(scenario.params.r, cells);
-    std::unique_ptr<transport::Writer<NeighborState>> state_writer;
-    std::unique_ptr<transport::Reader<NeighborState>> state_reader;
-    std::string writer_cell;
+    StateExchange exchange(p, scenario.params.r, cells, everyone);
 
     std::map<int, NeighborState> latest;  // newest plausible state per sender id
     std::set<int> reported_bad;
@@ -127,9 +125,8 @@ int AgentNode::run(const std::atomic<bool>& stop) {
     std::vector<NeighborState> incoming;
     std::uint32_t rx_states = 0;
     auto take_states = [&] {
-      if (!state_reader) return;
       incoming.clear();
-      state_reader->take(incoming);
+      exchange.take(incoming);
       for (const NeighborState& s : incoming) {
         if (s.id == id) continue;  // our own sample, delivered inside this process: no traffic
         ++rx_states;
@@ -165,22 +162,8 @@ int AgentNode::run(const std::atomic<bool>& stop) {
       const AgentState self{id, to_vec(body.q), to_vec(body.p)};
 
       // 3. Publish my state where my neighbours listen.
-      const std::vector<std::string> all = {"all"};
-      const std::string my_cell = everyone ? "all" : cell_of(self.q, cells);
-      if (!state_writer) {
-        state_writer = p.create_writer<NeighborState>({my_cell});
-        state_reader = p.create_reader<NeighborState>(everyone ? all : [&] {
-          std::vector<std::string> c;
-          subscription.update(self.q, c);
-          return c;
-        }());
-      } else {
-        if (my_cell != writer_cell) state_writer->set_partitions({my_cell});
-        std::vector<std::string> c;
-        if (!everyone && subscription.update(self.q, c)) state_reader->set_partitions(c);
-      }
-      writer_cell = my_cell;
-      state_writer->write({id, k, body.q, body.p});
+      exchange.follow(self.q);
+      exchange.publish({id, k, body.q, body.p});
 
       // 4. Wait for every in-range neighbour's step-k state (Single-CoM: everyone's).
       auto gather = [&] {

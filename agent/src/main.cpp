@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
       .option("max-participants", "N", "participants the run may have (sizes discovery)", "130")
       .option("join-timeout", "SECONDS", "wait this long for the world and an id", "120")
       .option("neighbour-timeout", "SECONDS", "wait this long for neighbour states each step", "2")
+      .option("cells", "SIDE,MARGIN,SLACK", "range-limited discovery: cell side, subscription margin beyond r, re-subscription slack (m)", "4.5,0.5,1")
       .option("log-level", "LEVEL", "trace, debug, info, warn, error", "warn");
   agent::AgentOptions options;
   std::unique_ptr<transport::Participant> participant;
@@ -35,6 +36,7 @@ int main(int argc, char** argv) {
     options.body_timeout = options.join_timeout;
     options.neighbour_timeout =
         std::chrono::milliseconds(static_cast<long long>(cl.get_double("neighbour-timeout") * 1000));
+    options.cells = agent::parse_cell_scheme(cl.get("cells"));
     const int domain = static_cast<int>(cl.get_int("domain", 0, 232));
     const int max_participants = static_cast<int>(cl.get_int("max-participants", 2, 10000));
     const auto config = transport::ParticipantConfig::from_environment(

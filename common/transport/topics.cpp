@@ -1,5 +1,6 @@
 #include "flocktrack/transport/topics.hpp"
 
+#include <cctype>
 #include <stdexcept>
 
 namespace flocktrack::transport {
@@ -31,5 +32,14 @@ const TopicRow& lookup(Topic topic) {
 
 std::string_view topic_name(Topic topic) { return lookup(topic).name; }
 TopicQos topic_qos(Topic topic) { return lookup(topic).qos; }
+
+std::string dds_topic_name(Topic topic, const std::string& subtopic) {
+  std::string name(topic_name(topic));
+  if (subtopic.empty()) return name;
+  for (const char c : subtopic)
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_')
+      throw std::invalid_argument("subtopic '" + subtopic + "' of " + name + " may hold only letters, digits and _");
+  return name + "_" + subtopic;
+}
 
 }  // namespace flocktrack::transport

@@ -6,6 +6,6 @@ add_executable(flocktrack
   run_command.cpp
   report_command.cpp
 )
-target_link_libraries(flocktrack PRIVATE flocktrack::world flocktrack::io flocktrack::transport_select flocktrack::options)
+target_link_libraries(flocktrack PRIVATE flocktrack::world flocktrack::agent flocktrack::io flocktrack::transport_select flocktrack::options)
 target_compile_definitions(flocktrack PRIVATE
   FLOCKTRACK_REPORT_SCRIPT="${PROJECT_SOURCE_DIR}/tools/report/flocktrack_report.py")

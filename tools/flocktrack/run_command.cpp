@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "flocktrack/agent/cells.hpp"
 #include "flocktrack/io/cli.hpp"
 #include "flocktrack/io/scenario.hpp"
 #include "flocktrack/io/state_csv.hpp"
@@ -122,7 +123,8 @@ int run_command(int argc, const char* const* argv, const char*) {
               "drop an agent whose control is this late; agents wait 0.4 of it for neighbour states", "10")
       .option("stagger-ms", "MS", "pause between agent starts", "10")
       .option("wave", "K", "start agents K at a time, each wave once the previous one has joined (0: all at once)", "20")
-      .option("snapshot-every", "K", "write every agent's state every K steps", "50");
+      .option("snapshot-every", "K", "write every agent's state every K steps", "50")
+      .option("cells", "SIDE,MARGIN,SLACK", "agents' range-limited discovery cells (m), passed to flocktrack-agent");
 
   io::Scenario scenario;
   std::string law, out_dir, dds;
@@ -155,6 +157,7 @@ int run_command(int argc, const char* const* argv, const char*) {
       check_vendor(v);
       agent_dds.push_back(v);
     }
+    if (auto cells = cl.get_optional("cells")) agent::parse_cell_scheme(*cells);  // fail here, not in 120 agents
     domain = static_cast<int>(cl.get_int_optional("domain", 0, 232).value_or(1 + getpid() % 200));
     stagger_ms = static_cast<int>(cl.get_int("stagger-ms", 0, 10000));
     out_dir = cl.get_optional("out").value_or("out/run-" + scenario.name + "-" + law);
@@ -250,10 +253,11 @@ int run_command(int argc, const char* const* argv, const char*) {
       const std::string vendor = agent_dds[i % agent_dds.size()];
       // Agents give up on a neighbour well before the world gives up on them,
       // so a dead agent does not get its neighbours dropped too.
-      const std::vector<std::string> args = {sibling("flocktrack-agent").string(), "--dds", vendor, "--domain",
-                                             std::to_string(domain), "--max-participants", std::to_string(agents + 10),
-                                             "--join-timeout", cl.get("join-timeout"), "--neighbour-timeout",
-                                             std::to_string(0.4 * cl.get_double("agent-timeout"))};
+      std::vector<std::string> args = {sibling("flocktrack-agent").string(), "--dds", vendor, "--domain",
+                                       std::to_string(domain), "--max-participants", std::to_string(agents + 10),
+                                       "--join-timeout", cl.get("join-timeout"), "--neighbour-timeout",
+                                       std::to_string(0.4 * cl.get_double("agent-timeout"))};
+      if (auto cells = cl.get_optional("cells")) args.insert(args.end(), {"--cells", *cells});
       children.push_back({spawn(args, logs / ("agent-" + std::to_string(i) + ".log"), -1), "agent-" + std::to_string(i)});
       if (stagger_ms > 0) std::this_thread::sleep_for(std::chrono::milliseconds(stagger_ms));
     }

@@ -328,7 +328,7 @@ class CycloneParticipant final : public Participant {
   std::string vendor() const override { return "cyclonedds"; }
 
   dds_entity_t handle() const { return participant_; }
-  dds_entity_t topic(Topic t);
+  dds_entity_t topic(Topic t, const std::string& name);
 
   // Listener entry points (Cyclone's threads).
   void on_data() { notify_data(); }
@@ -337,14 +337,14 @@ class CycloneParticipant final : public Participant {
   }
 
  protected:
-  std::unique_ptr<RawWriter> make_writer(Topic topic, const Partitions& partitions) override;
-  std::unique_ptr<RawReader> make_reader(Topic topic, const Partitions& partitions) override;
+  std::unique_ptr<RawWriter> make_writer(Topic topic, const std::string& name, const Partitions& partitions) override;
+  std::unique_ptr<RawReader> make_reader(Topic topic, const std::string& name, const Partitions& partitions) override;
 
  private:
   int domain_id_;
   dds_entity_t participant_ = 0;
   std::mutex topics_mutex_;
-  std::array<dds_entity_t, kTopicCount> topics_{};
+  std::map<std::string, dds_entity_t> topics_;  // by DDS topic name
 };
 
 void on_data_available_cb(dds_entity_t, void* arg) { static_cast<CycloneParticipant*>(arg)->on_data(); }
@@ -367,8 +367,8 @@ class CycloneWriter final : public RawWriter {
   using M = Mapping<T>;
 
  public:
-  CycloneWriter(CycloneParticipant& participant, const Partitions& partitions)
-      : participant_(participant), topic_(participant.topic(T)) {
+  CycloneWriter(CycloneParticipant& participant, const std::string& name, const Partitions& partitions)
+      : participant_(participant), name_(name), topic_(participant.topic(T, name)) {
     std::tie(publisher_, writer_) = create(partitions);
   }
   ~CycloneWriter() override {
@@ -380,7 +380,7 @@ class CycloneWriter final : public RawWriter {
     M::to_c(*static_cast<const typename M::Msg*>(sample), c);
     std::lock_guard<std::mutex> lock(mutex_);
     const dds_return_t rc = dds_write(writer_, &c);
-    if (rc < 0) fail("write on " + std::string(topic_name(T)), rc);
+    if (rc < 0) fail("write on " + name_, rc);
   }
 
   // Cyclone 0.10 cannot change the partitions of a live publisher: make a
@@ -411,12 +411,13 @@ class CycloneWriter final : public RawWriter {
     const dds_entity_t writer = dds_create_writer(publisher, topic_, wqos.get(), listener.get());
     if (writer < 0) {
       dds_delete(publisher);
-      fail("create writer on " + std::string(topic_name(T)), writer);
+      fail("create writer on " + name_, writer);
     }
     return {publisher, writer};
   }
 
   CycloneParticipant& participant_;
+  const std::string name_;
   const dds_entity_t topic_;
   mutable std::mutex mutex_;
   dds_entity_t publisher_ = 0;
@@ -433,8 +434,8 @@ class CycloneReader final : public RawReader {
   static constexpr int kMaxBatchesPerTake = 1024;  // bounds one take() at 65536 samples
 
  public:
-  CycloneReader(CycloneParticipant& participant, const Partitions& partitions)
-      : participant_(participant), topic_(participant.topic(T)), buffer_(kBatch) {
+  CycloneReader(CycloneParticipant& participant, const std::string& name, const Partitions& partitions)
+      : participant_(participant), name_(name), topic_(participant.topic(T, name)), buffer_(kBatch) {
     std::tie(subscriber_, reader_) = create(partitions);
   }
   ~CycloneReader() override {
@@ -490,7 +491,7 @@ class CycloneReader final : public RawReader {
     const dds_entity_t reader = dds_create_reader(subscriber, topic_, rqos.get(), listener.get());
     if (reader < 0) {
       dds_delete(subscriber);
-      fail("create reader on " + std::string(topic_name(T)), reader);
+      fail("create reader on " + name_, reader);
     }
     return {subscriber, reader};
   }
@@ -504,7 +505,7 @@ class CycloneReader final : public RawReader {
     for (int batch = 0; batch < kMaxBatchesPerTake; ++batch) {
       for (int i = 0; i < kBatch; ++i) ptrs[i] = &buffer_[i];
       const dds_return_t n = dds_take(reader, ptrs.data(), infos.data(), kBatch, kBatch);
-      if (n < 0) fail("take on " + std::string(topic_name(T)), n);
+      if (n < 0) fail("take on " + name_, n);
       for (int i = 0; i < n; ++i) {
         const dds_sample_info_t& info = infos[i];
         if (info.valid_data) {
@@ -556,6 +557,7 @@ class CycloneReader final : public RawReader {
   }
 
   CycloneParticipant& participant_;
+  const std::string name_;
   const dds_entity_t topic_;
   mutable std::mutex mutex_;
   dds_entity_t subscriber_ = 0;
@@ -591,11 +593,10 @@ CycloneParticipant::~CycloneParticipant() {
   domains().release(domain_id_);
 }
 
-dds_entity_t CycloneParticipant::topic(Topic t) {
+dds_entity_t CycloneParticipant::topic(Topic t, const std::string& name) {
   std::lock_guard<std::mutex> lock(topics_mutex_);
-  dds_entity_t& topic = topics_[static_cast<int>(t)];
+  dds_entity_t& topic = topics_[name];
   if (topic <= 0) {
-    const std::string name(topic_name(t));
     const dds_topic_descriptor_t& desc = descriptor(t);
     if ((desc.m_nkeys > 0) != topic_qos(t).keyed)
       throw std::logic_error("cyclonedds: topic " + name + " keyed flag disagrees with the IDL");
@@ -605,25 +606,28 @@ dds_entity_t CycloneParticipant::topic(Topic t) {
 }
 
 template <template <Topic> class Endpoint, class Base>
-std::unique_ptr<Base> make_endpoint(Topic topic, CycloneParticipant& p, const Partitions& partitions) {
+std::unique_ptr<Base> make_endpoint(Topic topic, CycloneParticipant& p, const std::string& name,
+                                    const Partitions& partitions) {
   switch (topic) {
-    case Topic::Join: return std::make_unique<Endpoint<Topic::Join>>(p, partitions);
-    case Topic::Assignment: return std::make_unique<Endpoint<Topic::Assignment>>(p, partitions);
-    case Topic::Config: return std::make_unique<Endpoint<Topic::Config>>(p, partitions);
-    case Topic::Status: return std::make_unique<Endpoint<Topic::Status>>(p, partitions);
-    case Topic::Body: return std::make_unique<Endpoint<Topic::Body>>(p, partitions);
-    case Topic::State: return std::make_unique<Endpoint<Topic::State>>(p, partitions);
-    case Topic::Control: return std::make_unique<Endpoint<Topic::Control>>(p, partitions);
+    case Topic::Join: return std::make_unique<Endpoint<Topic::Join>>(p, name, partitions);
+    case Topic::Assignment: return std::make_unique<Endpoint<Topic::Assignment>>(p, name, partitions);
+    case Topic::Config: return std::make_unique<Endpoint<Topic::Config>>(p, name, partitions);
+    case Topic::Status: return std::make_unique<Endpoint<Topic::Status>>(p, name, partitions);
+    case Topic::Body: return std::make_unique<Endpoint<Topic::Body>>(p, name, partitions);
+    case Topic::State: return std::make_unique<Endpoint<Topic::State>>(p, name, partitions);
+    case Topic::Control: return std::make_unique<Endpoint<Topic::Control>>(p, name, partitions);
   }
   throw std::out_of_range("cyclonedds: unknown topic " + std::to_string(static_cast<int>(topic)));
 }
 
-std::unique_ptr<RawWriter> CycloneParticipant::make_writer(Topic topic, const Partitions& partitions) {
-  return make_endpoint<CycloneWriter, RawWriter>(topic, *this, partitions);
+std::unique_ptr<RawWriter> CycloneParticipant::make_writer(Topic topic, const std::string& name,
+                                                           const Partitions& partitions) {
+  return make_endpoint<CycloneWriter, RawWriter>(topic, *this, name, partitions);
 }
 
-std::unique_ptr<RawReader> CycloneParticipant::make_reader(Topic topic, const Partitions& partitions) {
-  return make_endpoint<CycloneReader, RawReader>(topic, *this, partitions);
+std::unique_ptr<RawReader> CycloneParticipant::make_reader(Topic topic, const std::string& name,
+                                                           const Partitions& partitions) {
+  return make_endpoint<CycloneReader, RawReader>(topic, *this, name, partitions);
 }
 
 }  // namespace

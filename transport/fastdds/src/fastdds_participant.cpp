@@ -95,19 +95,24 @@ class Core {
   dds::DomainParticipant* dp() const { return dp_; }
   const Tuning& tuning() const { return tuning_; }
 
+  // The DDS topic `name` carrying T's type (T's own topic or a subtopic of it).
   template <Topic T>
-  dds::Topic* topic() {
+  dds::Topic* topic(const std::string& name) {
     std::lock_guard<std::mutex> lock(mutex_);
-    auto it = topics_.find(T);
+    auto it = topics_.find(name);
     if (it != topics_.end()) return it->second;
-    dds::TypeSupport type(new typename Binding<T>::PubSub());
-    // No type objects are generated (no -typeobject), so nothing is
-    // auto-filled that could stop Cyclone DDS from matching.
-    if (type.register_type(dp_) != ReturnCode_t::RETCODE_OK)
-      throw std::runtime_error("fastdds: cannot register type " + type.get_type_name());
-    dds::Topic* t = dp_->create_topic(std::string(topic_name(T)), type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
-    if (t == nullptr) throw std::runtime_error("fastdds: cannot create topic " + std::string(topic_name(T)));
-    topics_[T] = t;
+    auto type_it = type_names_.find(T);
+    if (type_it == type_names_.end()) {
+      dds::TypeSupport type(new typename Binding<T>::PubSub());
+      // No type objects are generated (no -typeobject), so nothing is
+      // auto-filled that could stop Cyclone DDS from matching.
+      if (type.register_type(dp_) != ReturnCode_t::RETCODE_OK)
+        throw std::runtime_error("fastdds: cannot register type " + type.get_type_name());
+      type_it = type_names_.emplace(T, type.get_type_name()).first;
+    }
+    dds::Topic* t = dp_->create_topic(name, type_it->second, dds::TOPIC_QOS_DEFAULT);
+    if (t == nullptr) throw std::runtime_error("fastdds: cannot create topic " + name);
+    topics_[name] = t;
     return t;
   }
 
@@ -123,7 +128,8 @@ class Core {
   dds::DomainParticipant* dp_;
   Tuning tuning_;
   std::mutex mutex_;
-  std::map<Topic, dds::Topic*> topics_;
+  std::map<Topic, std::string> type_names_;
+  std::map<std::string, dds::Topic*> topics_;
   std::mutex owner_mutex_;
   FastParticipant* owner_ = nullptr;
 };
@@ -154,6 +160,10 @@ dds::DataWriterQos writer_qos(Topic topic, const Tuning& tuning) {
   q.publish_mode().kind = tuning.async ? dds::ASYNCHRONOUS_PUBLISH_MODE : dds::SYNCHRONOUS_PUBLISH_MODE;
   if (tuning.hb_ms > 0) q.reliable_writer_qos().times.heartbeatPeriod = millis(tuning.hb_ms);
   if (tuning.nack_ms > 0) q.reliable_writer_qos().times.nackResponseDelay = millis(tuning.nack_ms);
+  if (tuning.noack && t.reliable) {
+    q.reliable_writer_qos().disable_positive_acks.enabled = true;
+    q.reliable_writer_qos().disable_positive_acks.duration = seconds(1.0);
+  }
   return q;
 }
 
@@ -162,6 +172,7 @@ dds::DataReaderQos reader_qos(Topic topic, const Tuning& tuning) {
   const TopicQos t = topic_qos(topic);
   apply_common_qos(q, t);
   if (tuning.hbresp_ms > 0) q.reliable_reader_qos().times.heartbeatResponseDelay = millis(tuning.hbresp_ms);
+  if (tuning.noack && t.reliable) q.reliable_reader_qos().disable_positive_ACKs.enabled = true;
   return q;
 }
 
@@ -179,8 +190,8 @@ class FastParticipant final : public Participant {
   void discovery_event() { notify_discovery_event(); }
 
  protected:
-  std::unique_ptr<RawWriter> make_writer(Topic topic, const Partitions& partitions) override;
-  std::unique_ptr<RawReader> make_reader(Topic topic, const Partitions& partitions) override;
+  std::unique_ptr<RawWriter> make_writer(Topic topic, const std::string& name, const Partitions& partitions) override;
+  std::unique_ptr<RawReader> make_reader(Topic topic, const std::string& name, const Partitions& partitions) override;
 
  private:
   std::shared_ptr<Core> core_;
@@ -202,16 +213,17 @@ class FastWriter final : public RawWriter, private dds::DataWriterListener {
  public:
   using B = Binding<T>;
 
-  FastWriter(std::shared_ptr<Core> core, const Partitions& partitions) : core_(std::move(core)) {
+  FastWriter(std::shared_ptr<Core> core, const std::string& name, const Partitions& partitions)
+      : core_(std::move(core)) {
     dds::PublisherQos pq = dds::PUBLISHER_QOS_DEFAULT;
     set_partition(pq, partitions);
     publisher_ = core_->dp()->create_publisher(pq);
     if (publisher_ == nullptr) throw std::runtime_error("fastdds: cannot create publisher");
-    writer_ = publisher_->create_datawriter(core_->topic<T>(), writer_qos(T, core_->tuning()), this,
+    writer_ = publisher_->create_datawriter(core_->topic<T>(name), writer_qos(T, core_->tuning()), this,
                                             dds::StatusMask::publication_matched());
     if (writer_ == nullptr) {
       core_->dp()->delete_publisher(publisher_);
-      throw std::runtime_error("fastdds: cannot create writer on " + std::string(topic_name(T)));
+      throw std::runtime_error("fastdds: cannot create writer on " + name);
     }
   }
   ~FastWriter() override {
@@ -253,17 +265,18 @@ class FastReader final : public RawReader, private dds::DataReaderListener {
  public:
   using B = Binding<T>;
 
-  FastReader(std::shared_ptr<Core> core, const Partitions& partitions) : core_(std::move(core)) {
+  FastReader(std::shared_ptr<Core> core, const std::string& name, const Partitions& partitions)
+      : core_(std::move(core)) {
     dds::SubscriberQos sq = dds::SUBSCRIBER_QOS_DEFAULT;
     set_partition(sq, partitions);
     subscriber_ = core_->dp()->create_subscriber(sq);
     if (subscriber_ == nullptr) throw std::runtime_error("fastdds: cannot create subscriber");
     reader_ = subscriber_->create_datareader(
-        core_->topic<T>(), reader_qos(T, core_->tuning()), this,
+        core_->topic<T>(name), reader_qos(T, core_->tuning()), this,
         dds::StatusMask::data_available() << dds::StatusMask::subscription_matched());
     if (reader_ == nullptr) {
       core_->dp()->delete_subscriber(subscriber_);
-      throw std::runtime_error("fastdds: cannot create reader on " + std::string(topic_name(T)));
+      throw std::runtime_error("fastdds: cannot create reader on " + name);
     }
   }
   ~FastReader() override {
@@ -309,24 +322,27 @@ class FastReader final : public RawReader, private dds::DataReaderListener {
 };
 
 template <template <Topic> class E, class Base>
-std::unique_ptr<Base> make_endpoint(Topic topic, const std::shared_ptr<Core>& core, const Partitions& partitions) {
+std::unique_ptr<Base> make_endpoint(Topic topic, const std::shared_ptr<Core>& core, const std::string& name,
+                                    const Partitions& partitions) {
   switch (topic) {
-    case Topic::Join: return std::make_unique<E<Topic::Join>>(core, partitions);
-    case Topic::Assignment: return std::make_unique<E<Topic::Assignment>>(core, partitions);
-    case Topic::Config: return std::make_unique<E<Topic::Config>>(core, partitions);
-    case Topic::Status: return std::make_unique<E<Topic::Status>>(core, partitions);
-    case Topic::Body: return std::make_unique<E<Topic::Body>>(core, partitions);
-    case Topic::State: return std::make_unique<E<Topic::State>>(core, partitions);
-    case Topic::Control: return std::make_unique<E<Topic::Control>>(core, partitions);
+    case Topic::Join: return std::make_unique<E<Topic::Join>>(core, name, partitions);
+    case Topic::Assignment: return std::make_unique<E<Topic::Assignment>>(core, name, partitions);
+    case Topic::Config: return std::make_unique<E<Topic::Config>>(core, name, partitions);
+    case Topic::Status: return std::make_unique<E<Topic::Status>>(core, name, partitions);
+    case Topic::Body: return std::make_unique<E<Topic::Body>>(core, name, partitions);
+    case Topic::State: return std::make_unique<E<Topic::State>>(core, name, partitions);
+    case Topic::Control: return std::make_unique<E<Topic::Control>>(core, name, partitions);
   }
   throw std::invalid_argument("fastdds: unknown topic " + std::to_string(static_cast<int>(topic)));
 }
 
-std::unique_ptr<RawWriter> FastParticipant::make_writer(Topic topic, const Partitions& partitions) {
-  return make_endpoint<FastWriter, RawWriter>(topic, core_, partitions);
+std::unique_ptr<RawWriter> FastParticipant::make_writer(Topic topic, const std::string& name,
+                                                        const Partitions& partitions) {
+  return make_endpoint<FastWriter, RawWriter>(topic, core_, name, partitions);
 }
-std::unique_ptr<RawReader> FastParticipant::make_reader(Topic topic, const Partitions& partitions) {
-  return make_endpoint<FastReader, RawReader>(topic, core_, partitions);
+std::unique_ptr<RawReader> FastParticipant::make_reader(Topic topic, const std::string& name,
+                                                        const Partitions& partitions) {
+  return make_endpoint<FastReader, RawReader>(topic, core_, name, partitions);
 }
 
 // ---- participant QoS: the network plan ------------------------------------------

@@ -26,6 +26,7 @@ struct Tuning {
   int hbresp_ms = 0;               // reader heartbeat response delay (Fast DDS default 5)
   bool wlp = false;                // writer liveliness protocol endpoints
   bool async = false;              // asynchronous publish mode
+  bool noack = false;              // readers send no positive ACKNACKs (Fast DDS extension)
   bool lock_ids = true;            // claim participant indices with lock files
   int ds_sync_ms = 250;            // discovery-server client sync period
   std::string id_dir;              // lock file directory, default $TMPDIR or /tmp

@@ -2,8 +2,17 @@
 // agent writes its state in its own cell's partition and reads the cells
 // that a ball of radius r + margin around it touches, so it hears the agents
 // that can be within r of it and not the whole flock.
+//
+// Cells are grouped into regions of `region_cells`^dims cells, and each region
+// is its own DDS topic (a subtopic of ft_state). Partitions filter within a
+// topic, but every participant with an endpoint on the topic still learns of
+// every partition change; regions keep that discovery traffic local too:
+// Fast DDS's discovery server only forwards an endpoint to the participants
+// that have one on the same topic.
 #pragma once
 
+#include <array>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -15,28 +24,46 @@ struct CellScheme {
   double side = 4.5;    // cell side; r/2 keeps the heard set within ~2× the true neighbours
   double margin = 0.5;  // subscribe this far beyond r, so a neighbour is heard before it is in range
   double slack = 1.0;   // when re-subscribing, cover this much more, so small moves need no change
+  int region_cells = 6;  // cells per region side (one DDS topic per region)
   int dimensions = 2;
 };
 
-// "c<x>_<y>" or "c<x>_<y>_<z>" for the cell holding q.
+// "SIDE,MARGIN,SLACK[,REGION]" (metres, metres, metres, cells), e.g. "4.5,0.5,1"
+// or "3,0.5,1,8"; throws std::invalid_argument naming the bad value (side must
+// be > 0, margin and slack >= 0, region >= 1).
+CellScheme parse_cell_scheme(const std::string& text);
+
+using CellIndex = std::array<long long, 3>;  // unused axes are 0
+
+CellIndex cell_index(const Vec& q, const CellScheme& scheme);
+// Partition name: "c<x>_<y>" or "c<x>_<y>_<z>".
+std::string cell_name(const CellIndex& cell, const CellScheme& scheme);
+// Subtopic name of the cell's region: "r<x>_<y>[_<z>]", minus signs as 'm'.
+std::string region_name(const CellIndex& cell, const CellScheme& scheme);
+
+// The cell holding q, by name.
 std::string cell_of(const Vec& q, const CellScheme& scheme);
 
-// Partitions of every cell that the ball of `radius` around q touches, sorted.
-std::vector<std::string> cells_within(const Vec& q, double radius, const CellScheme& scheme);
+// Every cell that the ball of `radius` around q touches, sorted.
+std::vector<CellIndex> cells_within(const Vec& q, double radius, const CellScheme& scheme);
+
+// Cell partition names grouped by region subtopic, each list sorted.
+using Interest = std::map<std::string, std::vector<std::string>>;
+Interest interest_of(const std::vector<CellIndex>& cells, const CellScheme& scheme);
 
 // Keeps an agent's reader subscription: changes it only when the cells
 // within r + margin are no longer all covered, and then covers r + margin + slack.
 class Subscription {
  public:
   Subscription(double r, CellScheme scheme) : r_(r), scheme_(scheme) {}
-  // Returns true (and fills `cells`) when the subscription must change.
-  bool update(const Vec& q, std::vector<std::string>& cells);
-  const std::vector<std::string>& current() const { return current_; }
+  // Returns true (and fills `interest`) when the subscription must change.
+  bool update(const Vec& q, Interest& interest);
+  const std::vector<CellIndex>& current() const { return current_; }
 
  private:
   double r_;
   CellScheme scheme_;
-  std::vector<std::string> current_;
+  std::vector<CellIndex> current_;
 };
 
 }  // namespace flocktrack::agent

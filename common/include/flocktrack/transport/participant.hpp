@@ -125,13 +125,17 @@ class Participant {
   Participant(const Participant&) = delete;
   Participant& operator=(const Participant&) = delete;
 
+  // `subtopic` splits a topic into separate DDS topics (see dds_topic_name);
+  // they carry the same type and count as the same Topic.
   template <class T>
-  std::unique_ptr<Writer<T>> create_writer(const Partitions& partitions = {}) {
-    return std::make_unique<Writer<T>>(make_writer(TopicTraits<T>::id, partitions), counters_);
+  std::unique_ptr<Writer<T>> create_writer(const Partitions& partitions = {}, const std::string& subtopic = {}) {
+    const Topic id = TopicTraits<T>::id;
+    return std::make_unique<Writer<T>>(make_writer(id, dds_topic_name(id, subtopic), partitions), counters_);
   }
   template <class T>
-  std::unique_ptr<Reader<T>> create_reader(const Partitions& partitions = {}) {
-    return std::make_unique<Reader<T>>(make_reader(TopicTraits<T>::id, partitions), counters_);
+  std::unique_ptr<Reader<T>> create_reader(const Partitions& partitions = {}, const std::string& subtopic = {}) {
+    const Topic id = TopicTraits<T>::id;
+    return std::make_unique<Reader<T>>(make_reader(id, dds_topic_name(id, subtopic), partitions), counters_);
   }
 
   // Blocks until some reader of this participant got data since the last
@@ -145,8 +149,11 @@ class Participant {
 
  protected:
   Participant() = default;
-  virtual std::unique_ptr<RawWriter> make_writer(Topic topic, const Partitions& partitions) = 0;
-  virtual std::unique_ptr<RawReader> make_reader(Topic topic, const Partitions& partitions) = 0;
+  // `name` is the DDS topic name: dds_topic_name(topic, subtopic).
+  virtual std::unique_ptr<RawWriter> make_writer(Topic topic, const std::string& name,
+                                                 const Partitions& partitions) = 0;
+  virtual std::unique_ptr<RawReader> make_reader(Topic topic, const std::string& name,
+                                                 const Partitions& partitions) = 0;
 
   // Backends call these from their listener threads.
   void notify_data();

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
 #include <string_view>
 
 #include "flocktrack/transport/messages.hpp"
@@ -49,5 +50,11 @@ FLOCKTRACK_TOPIC(Control,       Control,    "ft_control",    true, false,  4,   
 
 std::string_view topic_name(Topic topic);
 TopicQos topic_qos(Topic topic);
+
+// The DDS topic name of `topic` split by `subtopic`: "ft_state" or
+// "ft_state_<subtopic>". Subtopics are separate DDS topics, so discovery
+// (e.g. Fast DDS's discovery server) only introduces endpoints that share one.
+// Throws std::invalid_argument unless subtopic is [A-Za-z0-9_]*.
+std::string dds_topic_name(Topic topic, const std::string& subtopic);
 
 }  // namespace flocktrack::transport
