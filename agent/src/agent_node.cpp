@@ -113,7 +113,8 @@ int AgentNode::run(const std::atomic<bool>& stop) {
         options_.join_timeout, "an id from the world");
     spdlog::info("agent {}: joined as id {} ({} law, {} agents)", getpid(), id, config.law, config.agents);
 
-    auto body_reader = p.create_reader<Body>({"a" + std::to_string(id)});
+    // My body alone: a subtopic per agent, so discovery never shows me the others' body writers.
+    auto body_reader = p.create_reader<Body>({}, "a" + std::to_string(id));
     CellScheme cells = options_.cells;
     cells.dimensions = scenario.dimensions;
     const bool everyone = *law == Law::SingleCom;  // Single-CoM hears all agents, on purpose

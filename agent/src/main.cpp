@@ -23,7 +23,7 @@ int main(int argc, char** argv) {
       .option("max-participants", "N", "participants the run may have (sizes discovery)", "130")
       .option("join-timeout", "SECONDS", "wait this long for the world and an id", "120")
       .option("neighbour-timeout", "SECONDS", "wait this long for neighbour states each step", "2")
-      .option("cells", "SIDE,MARGIN,SLACK", "range-limited discovery: cell side, subscription margin beyond r, re-subscription slack (m)", "4.5,0.5,1")
+      .option("cells", "SIDE,MARGIN,SLACK", "range-limited discovery: cell side, subscription margin beyond r, re-subscription slack (m), cells per region topic", "3,0,1,6")
       .option("log-level", "LEVEL", "trace, debug, info, warn, error", "warn");
   agent::AgentOptions options;
   std::unique_ptr<transport::Participant> participant;

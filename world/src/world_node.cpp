@@ -79,7 +79,7 @@ int WorldNode::run(const std::atomic<bool>& stop) {
       if (id_of_token.count(j.token) || static_cast<int>(id_of_token.size()) >= n) continue;
       const int id = static_cast<int>(id_of_token.size());
       id_of_token[j.token] = id;
-      body_writers[id] = p.create_writer<Body>({"a" + std::to_string(id)});
+      body_writers[id] = p.create_writer<Body>({}, "a" + std::to_string(id));  // agent id alone reads it
       assignment_writer->write({j.token, id});
       spdlog::info("world: agent pid {} on {} is id {} ({}/{})", j.pid, j.host, id, id + 1, n);
       if (options_.progress_lines) {

@@ -21,7 +21,7 @@ struct Tuning {
   int rcvbuf = 0;                  // UDP socket buffers, 0 = OS default
   int sndbuf = 0;
   int peer_slack = 8;              // extra participant indices probed beyond max_participants
-  int hb_ms = 100;                 // reliable data-writer heartbeat period
+  int hb_ms = 1000;                // reliable data-writer heartbeat period
   int nack_ms = 0;                 // writer nack response delay (Fast DDS default 5)
   int hbresp_ms = 0;               // reader heartbeat response delay (Fast DDS default 5)
   bool wlp = false;                // writer liveliness protocol endpoints

@@ -21,10 +21,13 @@
 namespace flocktrack::agent {
 
 struct CellScheme {
-  double side = 4.5;    // cell side; r/2 keeps the heard set within ~2× the true neighbours
-  double margin = 0.5;  // subscribe this far beyond r, so a neighbour is heard before it is in range
-  double slack = 1.0;   // when re-subscribing, cover this much more, so small moves need no change
-  int region_cells = 6;  // cells per region side (one DDS topic per region)
+  // Defaults measured with 120 agents (docs/architecture.md): the heard set is
+  // ~1.8x the true neighbours.
+  double side = 3.0;     // cell side, r/3
+  double margin = 0.0;   // subscribe this far beyond r; 0 suffices in lock-step, as a
+                         // reader matched late still gets the step's state (transient-local)
+  double slack = 1.0;    // when re-subscribing, cover this much more, so small moves need no change
+  int region_cells = 6;  // cells per region side (one DDS topic per region): 18 m
   int dimensions = 2;
 };
 
