@@ -29,22 +29,21 @@ foreach(b IN LISTS FLOCKTRACK_BACKENDS)
   flocktrack_process_test(process.load_counters.${b} load_counters.sh process 900 ${domain} ${b})
 endforeach()
 if("fastdds" IN_LIST FLOCKTRACK_BACKENDS AND "cyclonedds" IN_LIST FLOCKTRACK_BACKENDS)
-  # Agents of both vendors in one run. Single-CoM: its agents never change
-  # partitions. With Multi-CoM a Cyclone reader does not see a Fast DDS
-  # writer's live partition change (Cyclone 0.10 ignores QoS updates of
-  # remote endpoints), so mixed Multi-CoM runs miss neighbours: a known
-  # limit, documented in docs/architecture.md.
+  # Agents of both vendors in one run. Cyclone 0.10 ignores a remote
+  # endpoint's live partition change, so in mixed runs the launcher has Fast
+  # DDS recreate its endpoints on a partition change too (Multi-CoM moves
+  # between cells; Single-CoM never does).
   flocktrack_process_test(process.lockstep_equal.mixed lockstep_equal.sh process 1500
     single 60 16 300 fastdds fastdds,cyclonedds)
+  flocktrack_process_test(process.lockstep_equal.mixed_multi lockstep_equal.sh process 1500
+    multi 65 16 300 fastdds fastdds,cyclonedds)
   flocktrack_process_test(process.lockstep_equal.cyclone_world lockstep_equal.sh process 1500
     multi 61 12 200 cyclonedds fastdds)
 endif()
 flocktrack_process_test(process.agent_killed agent_killed.sh process 900 62)
 flocktrack_process_test(process.rogue_participant rogue_participant.sh process 900 63)
-# The paper's full sine run (4250 steps) distributed, against flocktrack sim.
-# 30 agent processes in CI (label slow); the 120-process run is label
-# slow120, not run by scripts/test.sh: on this 2-core machine neither vendor
-# discovers 120 participants reliably yet (docs/discovery-*.md).
-flocktrack_process_test(slow.paper_sine_30 paper_sine.sh slow 3600 64 ${first_dds} 30)
-flocktrack_process_test(slow120.paper_sine_120 paper_sine.sh slow120 3600 66 ${first_dds} 120)
+# The paper's full sine run (4250 steps) with its 120 agent processes,
+# against flocktrack sim (label slow, run in CI: ~10 min on a quiet 2-core
+# machine, docs/discovery-fastdds.md).
+flocktrack_process_test(slow.paper_sine_120 paper_sine.sh slow 3600 66 ${first_dds} 120)
 include(${CMAKE_CURRENT_SOURCE_DIR}/wire_bytes.cmake)

@@ -62,8 +62,11 @@ int main(int argc, char** argv) {
     const int domain = static_cast<int>(cl.get_int("domain", 0, 232));
     const int max_participants =
         static_cast<int>(cl.get_int_optional("max-participants", 2, 10000).value_or(scenario->agents + 10));
-    participant = transport::create_participant(
-        options.dds, transport::ParticipantConfig::from_environment(domain, "world", max_participants));
+    auto config = transport::ParticipantConfig::from_environment(domain, "world", max_participants);
+    // Every agent's control and acknowledgements reach the world in the same
+    // instant: with the default buffer it dropped thousands of datagrams per run.
+    config.receive_buffer_bytes = 4 << 20;
+    participant = transport::create_participant(options.dds, config);
   } catch (const std::exception& e) {
     std::cerr << "flocktrack-world: " << e.what() << "\n";
     return 2;

@@ -214,46 +214,57 @@ class FastWriter final : public RawWriter, private dds::DataWriterListener {
   using B = Binding<T>;
 
   FastWriter(std::shared_ptr<Core> core, const std::string& name, const Partitions& partitions)
-      : core_(std::move(core)) {
-    dds::PublisherQos pq = dds::PUBLISHER_QOS_DEFAULT;
-    set_partition(pq, partitions);
-    publisher_ = core_->dp()->create_publisher(pq);
-    if (publisher_ == nullptr) throw std::runtime_error("fastdds: cannot create publisher");
-    writer_ = publisher_->create_datawriter(core_->topic<T>(name), writer_qos(T, core_->tuning()), this,
-                                            dds::StatusMask::publication_matched());
-    if (writer_ == nullptr) {
-      core_->dp()->delete_publisher(publisher_);
-      throw std::runtime_error("fastdds: cannot create writer on " + name);
-    }
+      : core_(std::move(core)), name_(name) {
+    create(partitions);
   }
-  ~FastWriter() override {
-    writer_->set_listener(nullptr);
-    publisher_->delete_datawriter(writer_);
-    core_->dp()->delete_publisher(publisher_);
-  }
+  ~FastWriter() override { destroy(); }
 
   void write(const void* sample) override {
     to_dds(*static_cast<const typename B::Msg*>(sample), buffer_);
-    if (!writer_->write(&buffer_))
-      throw std::runtime_error("fastdds: write on " + std::string(topic_name(T)) + " failed");
+    if (!writer_->write(&buffer_)) throw std::runtime_error("fastdds: write on " + name_ + " failed");
   }
 
   void set_partitions(const Partitions& partitions) override {
+    if (core_->tuning().recreate) {
+      destroy();
+      create(partitions);
+      return;
+    }
     dds::PublisherQos pq = publisher_->get_qos();
     set_partition(pq, partitions);
     if (publisher_->set_qos(pq) != ReturnCode_t::RETCODE_OK)
-      throw std::runtime_error("fastdds: cannot change partitions of a " + std::string(topic_name(T)) + " writer");
+      throw std::runtime_error("fastdds: cannot change partitions of a " + name_ + " writer");
   }
 
   int matched_readers() const override { return matched_.load(std::memory_order_relaxed); }
 
  private:
+  void create(const Partitions& partitions) {
+    matched_.store(0, std::memory_order_relaxed);
+    dds::PublisherQos pq = dds::PUBLISHER_QOS_DEFAULT;
+    set_partition(pq, partitions);
+    publisher_ = core_->dp()->create_publisher(pq);
+    if (publisher_ == nullptr) throw std::runtime_error("fastdds: cannot create publisher");
+    writer_ = publisher_->create_datawriter(core_->topic<T>(name_), writer_qos(T, core_->tuning()), this,
+                                            dds::StatusMask::publication_matched());
+    if (writer_ == nullptr) {
+      core_->dp()->delete_publisher(publisher_);
+      throw std::runtime_error("fastdds: cannot create writer on " + name_);
+    }
+  }
+  void destroy() {
+    writer_->set_listener(nullptr);
+    publisher_->delete_datawriter(writer_);
+    core_->dp()->delete_publisher(publisher_);
+  }
+
   void on_publication_matched(dds::DataWriter*, const dds::PublicationMatchedStatus& info) override {
     matched_.store(info.current_count, std::memory_order_relaxed);
     core_->on_discovery();
   }
 
   std::shared_ptr<Core> core_;
+  const std::string name_;
   dds::Publisher* publisher_ = nullptr;
   dds::DataWriter* writer_ = nullptr;
   typename B::Dds buffer_;
@@ -266,27 +277,36 @@ class FastReader final : public RawReader, private dds::DataReaderListener {
   using B = Binding<T>;
 
   FastReader(std::shared_ptr<Core> core, const std::string& name, const Partitions& partitions)
-      : core_(std::move(core)) {
-    dds::SubscriberQos sq = dds::SUBSCRIBER_QOS_DEFAULT;
-    set_partition(sq, partitions);
-    subscriber_ = core_->dp()->create_subscriber(sq);
-    if (subscriber_ == nullptr) throw std::runtime_error("fastdds: cannot create subscriber");
-    reader_ = subscriber_->create_datareader(
-        core_->topic<T>(name), reader_qos(T, core_->tuning()), this,
-        dds::StatusMask::data_available() << dds::StatusMask::subscription_matched());
-    if (reader_ == nullptr) {
-      core_->dp()->delete_subscriber(subscriber_);
-      throw std::runtime_error("fastdds: cannot create reader on " + name);
-    }
+      : core_(std::move(core)), name_(name) {
+    create(partitions);
   }
-  ~FastReader() override {
-    reader_->set_listener(nullptr);
-    subscriber_->delete_datareader(reader_);
-    core_->dp()->delete_subscriber(subscriber_);
-  }
+  ~FastReader() override { destroy(); }
 
   std::size_t take(void* out) override {
     auto& vec = *static_cast<std::vector<typename B::Msg>*>(out);
+    std::size_t n = stash_.size();
+    for (auto& m : stash_) vec.push_back(std::move(m));
+    stash_.clear();
+    return n + take_into(vec);
+  }
+
+  void set_partitions(const Partitions& partitions) override {
+    if (core_->tuning().recreate) {
+      take_into(stash_);  // what arrived stays for the next take()
+      destroy();
+      create(partitions);
+      return;
+    }
+    dds::SubscriberQos sq = subscriber_->get_qos();
+    set_partition(sq, partitions);
+    if (subscriber_->set_qos(sq) != ReturnCode_t::RETCODE_OK)
+      throw std::runtime_error("fastdds: cannot change partitions of a " + name_ + " reader");
+  }
+
+  int matched_writers() const override { return matched_.load(std::memory_order_relaxed); }
+
+ private:
+  std::size_t take_into(std::vector<typename B::Msg>& vec) {
     std::size_t n = 0;
     dds::SampleInfo info;
     while (reader_->take_next_sample(&buffer_, &info) == ReturnCode_t::RETCODE_OK) {
@@ -297,17 +317,26 @@ class FastReader final : public RawReader, private dds::DataReaderListener {
     }
     return n;
   }
-
-  void set_partitions(const Partitions& partitions) override {
-    dds::SubscriberQos sq = subscriber_->get_qos();
+  void create(const Partitions& partitions) {
+    matched_.store(0, std::memory_order_relaxed);
+    dds::SubscriberQos sq = dds::SUBSCRIBER_QOS_DEFAULT;
     set_partition(sq, partitions);
-    if (subscriber_->set_qos(sq) != ReturnCode_t::RETCODE_OK)
-      throw std::runtime_error("fastdds: cannot change partitions of a " + std::string(topic_name(T)) + " reader");
+    subscriber_ = core_->dp()->create_subscriber(sq);
+    if (subscriber_ == nullptr) throw std::runtime_error("fastdds: cannot create subscriber");
+    reader_ = subscriber_->create_datareader(
+        core_->topic<T>(name_), reader_qos(T, core_->tuning()), this,
+        dds::StatusMask::data_available() << dds::StatusMask::subscription_matched());
+    if (reader_ == nullptr) {
+      core_->dp()->delete_subscriber(subscriber_);
+      throw std::runtime_error("fastdds: cannot create reader on " + name_);
+    }
+  }
+  void destroy() {
+    reader_->set_listener(nullptr);
+    subscriber_->delete_datareader(reader_);
+    core_->dp()->delete_subscriber(subscriber_);
   }
 
-  int matched_writers() const override { return matched_.load(std::memory_order_relaxed); }
-
- private:
   void on_data_available(dds::DataReader*) override { core_->on_data(); }
   void on_subscription_matched(dds::DataReader*, const dds::SubscriptionMatchedStatus& info) override {
     matched_.store(info.current_count, std::memory_order_relaxed);
@@ -315,9 +344,11 @@ class FastReader final : public RawReader, private dds::DataReaderListener {
   }
 
   std::shared_ptr<Core> core_;
+  const std::string name_;
   dds::Subscriber* subscriber_ = nullptr;
   dds::DataReader* reader_ = nullptr;
   typename B::Dds buffer_;
+  std::vector<typename B::Msg> stash_;  // taken before a recreation, not yet handed out
   std::atomic<int> matched_{0};
 };
 
@@ -366,6 +397,7 @@ dds::DomainParticipantQos participant_qos(const ParticipantConfig& config, const
   const std::string iface = config.interface_address.empty() ? "" : resolve_ipv4(config.interface_address);
   auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
   if (!iface.empty()) udp->interfaceWhiteList.push_back(iface);
+  if (config.receive_buffer_bytes > 0) udp->receiveBufferSize = static_cast<uint32_t>(config.receive_buffer_bytes);
   if (tuning.rcvbuf > 0) udp->receiveBufferSize = static_cast<uint32_t>(tuning.rcvbuf);
   if (tuning.sndbuf > 0) udp->sendBufferSize = static_cast<uint32_t>(tuning.sndbuf);
   pq.transport().use_builtin_transports = false;

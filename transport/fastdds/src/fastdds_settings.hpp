@@ -27,6 +27,8 @@ struct Tuning {
   bool wlp = false;                // writer liveliness protocol endpoints
   bool async = false;              // asynchronous publish mode
   bool noack = false;              // readers send no positive ACKNACKs (Fast DDS extension)
+  bool recreate = false;           // change partitions by recreating the endpoint, as Cyclone DDS must:
+                                   // Cyclone 0.10 ignores a remote endpoint's live partition change
   bool lock_ids = true;            // claim participant indices with lock files
   int ds_sync_ms = 250;            // discovery-server client sync period
   std::string id_dir;              // lock file directory, default $TMPDIR or /tmp

@@ -25,6 +25,18 @@ class DiscoveryServerSupport final : public RunSupport {
   pid_t pid_;
 };
 
+// Runs with Cyclone DDS participants: Fast DDS endpoints change partitions by
+// recreation, because Cyclone 0.10 ignores a remote endpoint's live change.
+class InteropSupport final : public RunSupport {
+ public:
+  std::vector<std::pair<std::string, std::string>> environment() const override {
+    const char* tuning = std::getenv("FLOCKTRACK_FASTDDS_TUNING");
+    const std::string knob = "recreate=1";
+    return {{"FLOCKTRACK_FASTDDS_TUNING", tuning != nullptr && *tuning != '\0' ? std::string(tuning) + "," + knob : knob}};
+  }
+  std::string describe() const override { return "Fast DDS endpoints recreated on partition changes (mixed vendors)"; }
+};
+
 }  // namespace
 
 std::unique_ptr<RunSupport> start_fastdds_run_support(const RunSupportRequest& request) {
@@ -34,7 +46,8 @@ std::unique_ptr<RunSupport> start_fastdds_run_support(const RunSupportRequest& r
     throw std::runtime_error("FLOCKTRACK_FASTDDS_DISCOVERY must be auto, server or peers, got '" + mode + "'");
   if (std::getenv("FLOCKTRACK_FASTDDS_DISCOVERY_SERVER") != nullptr) return nullptr;  // the user's own server
   const bool wanted = mode == "server" || (mode == "auto" && request.participants > kDiscoveryServerFrom);
-  if (!wanted || request.mixed_vendors) return nullptr;
+  if (request.mixed_vendors) return std::make_unique<InteropSupport>();
+  if (!wanted) return nullptr;
   // One server port per domain, so runs on different domains do not share one.
   const auto port = static_cast<std::uint16_t>(11811 + request.domain_id);
   return std::make_unique<DiscoveryServerSupport>("127.0.0.1", port);

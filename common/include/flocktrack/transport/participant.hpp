@@ -111,6 +111,10 @@ struct ParticipantConfig {
   std::string interface_address = "127.0.0.1";
   std::vector<std::string> peers;  // empty: localhost peers
   bool multicast = false;
+  // UDP receive buffer to ask for (bytes, 0 = the vendor's or OS default). A
+  // hub that every agent answers at once (the world) needs more than the
+  // default 208 KiB; the kernel caps it at net.core.rmem_max.
+  int receive_buffer_bytes = 0;
 
   // Fills the network fields from FLOCKTRACK_DDS_INTERFACE,
   // FLOCKTRACK_DDS_PEERS (comma-separated) and FLOCKTRACK_DDS_MULTICAST (0/1),
