@@ -185,7 +185,22 @@ int AgentNode::run(const std::atomic<bool>& stop) {
       };
       try {
         // Step 0 also waits for discovery of every neighbour: as long as joining may take.
-        wait_until(complete, k == 0 ? options_.join_timeout : options_.neighbour_timeout, "neighbour states");
+        if (k == 0) {
+          wait_until(complete, options_.join_timeout, "neighbour states");
+        } else {
+          // A match that is this late has lost an announcement somewhere:
+          // renewed readers are announced afresh and get every writer's
+          // current state again (transient-local).
+          const auto renew_after = options_.neighbour_timeout / 2;
+          try {
+            wait_until(complete, renew_after, "neighbour states");
+          } catch (const RunFailed&) {
+            spdlog::info("agent {}: step {}: {} of {} neighbour states after {} ms; renewing the state readers", id,
+                         k, neighbours.size(), body.expected_neighbours, renew_after.count());
+            exchange.renew();
+            wait_until(complete, options_.neighbour_timeout - renew_after, "neighbour states");
+          }
+        }
       } catch (const RunFailed&) {
         spdlog::warn("agent {}: step {}: {} of {} neighbour states arrived in time; computing with those", id, k,
                      neighbours.size(), body.expected_neighbours);

@@ -50,6 +50,15 @@ void StateExchange::follow(const Vec& q) {
   interest_ = std::move(wanted);
 }
 
+void StateExchange::renew() {
+  for (auto& [subtopic, reader] : readers_) {
+    reader->take(kept_);
+    reader.reset();
+    reader = everyone_ ? participant_.create_reader<NeighborState>({"all"})
+                       : participant_.create_reader<NeighborState>(interest_.at(subtopic), subtopic);
+  }
+}
+
 void StateExchange::publish(const NeighborState& state) { writer_->write(state); }
 
 void StateExchange::take(std::vector<NeighborState>& out) {

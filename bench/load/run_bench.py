@@ -14,6 +14,11 @@ Checks the issue's targets and prints them: Multi-CoM and No-CoM samples
 
   bench/load/run_bench.py [--build build] [--ns 15,30,60,120,240] [--laws nocom,single,multi]
                           [--steps 200] [--dds fastdds] [--out bench-out/load.csv] [--wire]
+                          [--constant-density] [--cells SIDE,MARGIN,SLACK[,REGION]]
+
+--constant-density scales the scenario's initial box with sqrt(n / scenario n), so
+every n starts at the paper's density (120 agents in 90 m x 90 m); otherwise the
+box is the scenario's and larger n are denser (more true neighbours each).
 
 --wire (root only) runs every (n, law) a second time with bench/load/netns_run.sh,
 the world and each agent in a network namespace of its own, and fills
@@ -24,7 +29,9 @@ See docs/wire-bytes.md.
 """
 import argparse
 import json
+import math
 import os
+import re
 import subprocess
 import sys
 
@@ -44,11 +51,11 @@ def steps_for(n, law, base):
 NETNS_RUN = os.path.join(os.path.dirname(os.path.abspath(__file__)), "netns_run.sh")
 
 
-def wire_run(args, law, n, steps, domain):
+def wire_run(args, scenario, law, n, steps, domain):
     """Runs one case in network namespaces; returns wire.json (dict) or None on failure."""
     out = os.path.join(os.path.dirname(args.out) or ".", f"wire-{args.dds}-{law}-{n}")
     cmd = [NETNS_RUN, "--agents", str(n), "--law", law, "--steps", str(steps), "--dds", args.dds,
-           "--out", out, "--build", args.build, "--scenario", args.scenario, "--domain", str(domain),
+           "--out", out, "--build", args.build, "--scenario", scenario, "--domain", str(domain),
            "--timeout", "3000"]
     print(f"bench: {' '.join(cmd)}", file=sys.stderr, flush=True)
     try:
@@ -63,6 +70,23 @@ def wire_run(args, law, n, steps, domain):
         return None
     with open(path) as f:
         return json.load(f)
+
+
+def scaled_scenario(path, n, out_dir):
+    """Writes a copy of the scenario whose initial box holds n agents at the scenario's own density."""
+    text = open(path).read()
+    agents = int(re.search(r"^agents:\s*(\d+)", text, re.M).group(1))
+    box = re.search(r"initial_box\s*\{\s*lo:\s*([-\d.eE+]+)\s+hi:\s*([-\d.eE+]+)\s*\}", text)
+    if not box:
+        sys.exit(f"bench: --constant-density needs 'initial_box {{ lo: .. hi: .. }}' in {path}")
+    lo, hi = float(box.group(1)), float(box.group(2))
+    side = (hi - lo) * math.sqrt(n / agents)
+    text = text[:box.start()] + f"initial_box {{ lo: {lo!r} hi: {lo + side!r} }}" + text[box.end():]
+    os.makedirs(out_dir, exist_ok=True)
+    scaled = os.path.join(out_dir, f"{os.path.splitext(os.path.basename(path))[0]}-density-{n}.pbtxt")
+    with open(scaled, "w") as f:
+        f.write(text)
+    return scaled
 
 
 def check_targets(rows):
@@ -82,6 +106,9 @@ def check_targets(rows):
             ok &= spread <= 0.25
             lines.append(f"{law}: received per agent per step varies {100 * spread:.0f}% over n >= 30 "
                          f"({'ok' if spread <= 0.25 else 'over'} 25%)")
+            ratios = [r["rx_over_true"] for r in rs if r["n"] >= 30]
+            lines.append(f"{law}: received / true neighbours varies {100 * (max(ratios) - min(ratios)) / min(ratios):.0f}%"
+                         f" over n >= 30 ({min(ratios):.2f}x to {max(ratios):.2f}x)")
     for r in (r for r in rows if r["law"] == "single"):
         good = abs(r["state_rx_per_agent_step_mean"] - (r["n"] - 1)) < 1e-9
         ok &= good
@@ -130,6 +157,9 @@ def main():
     ap.add_argument("--dds", default="fastdds")
     ap.add_argument("--domain", type=int, default=170)
     ap.add_argument("--out", default="bench-out/load.csv")
+    ap.add_argument("--constant-density", action="store_true",
+                    help="scale the initial box with sqrt(n), so every n starts at the scenario's density")
+    ap.add_argument("--cells", help="agents' discovery cells SIDE,MARGIN,SLACK[,REGION] (default: the agent's)")
     ap.add_argument("--wire", action="store_true",
                     help="also run each case in network namespaces (bench/load/netns_run.sh, root only) and fill "
                          "wire_bytes_per_agent_step")
@@ -144,8 +174,11 @@ def main():
         for law in args.laws.split(","):
             steps = steps_for(n, law, args.steps)
             out = os.path.join(os.path.dirname(args.out) or ".", f"load-{args.dds}-{law}-{n}")
+            scenario = scaled_scenario(args.scenario, n, os.path.dirname(args.out) or ".") \
+                if args.constant_density else args.scenario
+            extra = ("--cells", args.cells) if args.cells else ()
             try:
-                s, _, wall = flocktrack_runs.run(exe, args.scenario, law, n, steps, out, args.dds, domain)
+                s, _, wall = flocktrack_runs.run(exe, scenario, law, n, steps, out, args.dds, domain, extra=extra)
             except Exception as e:  # a size discovery cannot reach is reported, not hidden
                 print(f"bench: n={n} {law}: {e}", file=sys.stderr)
                 continue
@@ -156,14 +189,18 @@ def main():
                 "state_rx_per_agent_step_mean": s["neighbour_samples_rx_per_agent_step"]["mean"],
                 "state_rx_per_agent_step_p95": s["neighbour_samples_rx_per_agent_step"]["p95"],
                 "true_neighbours_per_agent_step": s["true_neighbours_per_agent_step"],
+                "rx_over_true": s["neighbour_samples_rx_per_agent_step"]["mean"]
+                / max(s["true_neighbours_per_agent_step"], 1e-9),
                 "bytes_rx_per_agent_step": s["bytes_rx_per_agent_step"],
                 "wire_bytes_per_agent_step": "",
                 "discovery_events": s["discovery_events"],
                 "neighbour_misses": s["neighbour_misses"],
+                "join_s": round(s.get("join_s", float("nan")), 1),
+                "steps_per_s": round(s.get("steps_per_s_after_first", float("nan")), 2),
                 "wall_s": round(wall, 1),
             }
             if args.wire:
-                w = wire_run(args, law, n, steps, domain)
+                w = wire_run(args, scenario, law, n, steps, domain)
                 row["wire_bytes_per_agent_step"] = w["wire_bytes_rx_per_agent_step"] if w else ""
                 steady = (w or {}).get("steady")
                 row["wire_bytes_steady_per_agent_step"] = steady["wire_bytes_rx_per_agent_step"] if steady else ""
@@ -172,7 +209,8 @@ def main():
         sys.exit("bench: no run completed")
     flocktrack_runs.write_csv(args.out, rows)
     shown = dict(rows[0])
-    print(f"\nbench/load ({args.dds}, {args.scenario}; steps per run in the 'steps' column):")
+    density = "constant density (initial box scaled with sqrt(n))" if args.constant_density else "the scenario's box"
+    print(f"\nbench/load ({args.dds}, {args.scenario}, {density}; steps per run in the 'steps' column):")
     flocktrack_runs.print_table([{k: (round(v, 2) if isinstance(v, float) else v) for k, v in r.items()} for r in rows],
                                 list(shown.keys()))
     ok, lines = check_targets(rows)

@@ -112,3 +112,21 @@ TEST(StateExchange, SingleComHearsEveryoneInOnePartition) {
   EXPECT_EQ(only_writer(bus), nullptr);  // two writers
   EXPECT_EQ(bus.readers_on("ft_state").size(), 2u);
 }
+
+TEST(StateExchange, RenewRecreatesTheReadersAndKeepsWhatArrived) {
+  Bus bus;
+  InProcessParticipant pa(bus), pb(bus);
+  fa::StateExchange a(pa, 9.0, scheme(), false), b(pb, 9.0, scheme(), false);
+  a.follow(Vec(1, 1, 0));
+  b.follow(Vec(5, 1, 0));
+  b.publish(state(1, 7, Vec(5, 1, 0)));
+  const int created = bus.readers_created;
+  a.renew();
+  EXPECT_EQ(bus.readers_created, created + static_cast<int>(a.reader_count()));
+  b.publish(state(1, 8, Vec(5, 1, 0)));  // the renewed readers hear b
+  std::vector<ft::NeighborState> got;
+  a.take(got);
+  ASSERT_EQ(got.size(), 2u);
+  EXPECT_EQ(got[0].step, 7u);
+  EXPECT_EQ(got[1].step, 8u);
+}

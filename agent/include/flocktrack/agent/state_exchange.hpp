@@ -26,6 +26,11 @@ class StateExchange {
   // Appends every sample received since the last call.
   void take(std::vector<transport::NeighborState>& out);
 
+  // Recreates every reader with its subtopic and partitions (samples already
+  // received are kept): fresh endpoints are announced afresh, for when a
+  // match is overdue.
+  void renew();
+
   std::size_t reader_count() const { return readers_.size(); }
 
  private:
