@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # The load counters are exact on a scripted run: 3 agents in a line at
 # x = 2, 10, 18 (8 m apart, r = 9): 0-1 and 1-2 are neighbours, 0 and 2 are
-# not. Cells are 4.5 m (x = 2 in cell 0, 10 in cell 2, 18 in cell 4) and an
-# agent subscribes to the cells within r + 1.5 = 10.5 m: agent 0 reaches
-# x <= 12.5 (cells -2..2), agent 2 x >= 7.5 (cells 1..6), so neither hears
-# the other at all. Own samples are not counted. So per step, by hand:
+# not. Cells are 3 m (x = 2 in cell 0, 10 in cell 3, 18 in cell 6; 18 m
+# regions: 0 and 1 on region topic r0, 2 on r1) and an agent subscribes to
+# the cells within r + 1 = 10 m: agent 0 reaches x <= 12 (cells -3..4),
+# agent 2 x >= 8 (cells 2..9), so neither hears the other at all. Own
+# samples are not counted. So per step, by hand:
 #   Multi-CoM: received 1 + 2 + 1 = 4 states, used 4, true neighbours 4
 #   Single-CoM: received 2 + 2 + 2 = 6 = n(n - 1), used 4
 # usage: load_counters.sh DOMAIN [DDS]
