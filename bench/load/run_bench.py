@@ -15,6 +15,7 @@ Checks the issue's targets and prints them: Multi-CoM and No-CoM samples
   bench/load/run_bench.py [--build build] [--ns 15,30,60,120,240] [--laws nocom,single,multi]
                           [--steps 200] [--dds fastdds] [--out bench-out/load.csv] [--wire]
                           [--constant-density] [--cells SIDE,MARGIN,SLACK[,REGION]]
+  bench/load/run_bench.py --report-only A.csv B.csv --out merged.csv [--constant-density]
 
 --constant-density scales the scenario's initial box with sqrt(n / scenario n), so
 every n starts at the paper's density (120 agents in 90 m x 90 m); otherwise the
@@ -112,8 +113,10 @@ def check_targets(rows):
     for r in (r for r in rows if r["law"] == "single"):
         good = abs(r["state_rx_per_agent_step_mean"] - (r["n"] - 1)) < 1e-9
         ok &= good
+        why = "" if good or not r["neighbour_misses"] else \
+            f": the run broke down, {r['neighbour_misses']} neighbour misses and agents dropped past the deadline"
         lines.append(f"single n={r['n']}: {r['state_rx_per_agent_step_mean']:.2f} received, n-1 = {r['n'] - 1} "
-                     f"({'ok' if good else 'DIFFERENT'})")
+                     f"({'ok' if good else 'DIFFERENT'}{why})")
     return ok, lines
 
 
@@ -123,8 +126,11 @@ def plot(rows, path):
     import matplotlib.pyplot as plt
     fig, (a, b) = plt.subplots(1, 2, figsize=(12, 4.5))
     names = {"nocom": "No-CoM (eq. 9)", "single": "Single-CoM (eq. 13)", "multi": "Multi-CoM (eq. 14)"}
+    broken = []  # runs that missed neighbours: their counts are not the law's cost
     for law in ("nocom", "single", "multi"):
         rs = sorted((r for r in rows if r["law"] == law), key=lambda r: r["n"])
+        broken += [r for r in rs if r["neighbour_misses"]]
+        rs = [r for r in rs if not r["neighbour_misses"]]
         if not rs:
             continue
         ns = [r["n"] for r in rs]
@@ -132,6 +138,11 @@ def plot(rows, path):
         b.plot(ns, [r["bytes_rx_per_agent_step"] for r in rs], "o-", label=names[law] + " payload")
         if any(r.get("wire_bytes_per_agent_step") not in (None, "", "nan") for r in rs):
             b.plot(ns, [float(r["wire_bytes_per_agent_step"] or "nan") for r in rs], "s--", label=names[law] + " wire")
+    if broken:
+        a.plot([r["n"] for r in broken], [r["state_rx_per_agent_step_mean"] for r in broken], "rx", markersize=9,
+               label="run broke down (" + ", ".join(f"{r['law']} n={r['n']}" for r in broken) + ")")
+    ns = sorted({r["n"] for r in rows})
+    a.plot(ns, [n - 1 for n in ns], color="grey", linestyle="--", linewidth=0.8, label="n − 1")
     truth = sorted({(r["n"], r["true_neighbours_per_agent_step"]) for r in rows if r["law"] == "multi"})
     if truth:
         a.plot([t[0] for t in truth], [t[1] for t in truth], "k:", label="true neighbours (Multi-CoM run)")
@@ -147,6 +158,24 @@ def plot(rows, path):
     fig.savefig(path, dpi=100)
 
 
+def read_rows(path):
+    """Rows of an earlier run's CSV, numbers as numbers (for --plot-only)."""
+    import csv
+    rows = []
+    with open(path) as f:
+        for r in csv.DictReader(f):
+            for k, v in r.items():
+                try:
+                    r[k] = int(v)
+                except ValueError:
+                    try:
+                        r[k] = float(v)
+                    except ValueError:
+                        pass
+            rows.append(r)
+    return rows
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--build", default="build")
@@ -159,11 +188,19 @@ def main():
     ap.add_argument("--out", default="bench-out/load.csv")
     ap.add_argument("--constant-density", action="store_true",
                     help="scale the initial box with sqrt(n), so every n starts at the scenario's density")
+    ap.add_argument("--join-timeout", type=int, default=600, help="seconds the world waits for all agents (large n)")
     ap.add_argument("--cells", help="agents' discovery cells SIDE,MARGIN,SLACK[,REGION] (default: the agent's)")
     ap.add_argument("--wire", action="store_true",
                     help="also run each case in network namespaces (bench/load/netns_run.sh, root only) and fill "
                          "wire_bytes_per_agent_step")
+    ap.add_argument("--report-only", nargs="+", metavar="CSV",
+                    help="run nothing: merge these CSVs of earlier runs into --out, check the targets, plot")
     args = ap.parse_args()
+    if args.report_only:
+        rows = [r for path in args.report_only for r in read_rows(path)]
+        rows.sort(key=lambda r: (r["n"], ["nocom", "single", "multi"].index(r["law"])))
+        report(args, rows)
+        return
     exe = flocktrack_runs.find_bin(args.build)
     if args.wire and os.geteuid() != 0:
         sys.exit("bench: --wire creates network namespaces and must run as root")
@@ -176,7 +213,7 @@ def main():
             out = os.path.join(os.path.dirname(args.out) or ".", f"load-{args.dds}-{law}-{n}")
             scenario = scaled_scenario(args.scenario, n, os.path.dirname(args.out) or ".") \
                 if args.constant_density else args.scenario
-            extra = ("--cells", args.cells) if args.cells else ()
+            extra = ("--join-timeout", str(args.join_timeout)) + (("--cells", args.cells) if args.cells else ())
             try:
                 s, _, wall = flocktrack_runs.run(exe, scenario, law, n, steps, out, args.dds, domain, extra=extra)
             except Exception as e:  # a size discovery cannot reach is reported, not hidden
@@ -207,6 +244,10 @@ def main():
             rows.append(row)
     if not rows:
         sys.exit("bench: no run completed")
+    report(args, rows)
+
+
+def report(args, rows):
     flocktrack_runs.write_csv(args.out, rows)
     shown = dict(rows[0])
     density = "constant density (initial box scaled with sqrt(n))" if args.constant_density else "the scenario's box"
