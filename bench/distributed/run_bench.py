@@ -43,6 +43,9 @@ def main():
             world = next(p for p in procs if p["name"] == "world")
             cpu = [float(p["cpu_user_s"]) + float(p["cpu_sys_s"]) for p in agents]
             rss = [int(p["max_rss_kib"]) / 1024 for p in agents]
+            # PSS shares the library pages out among the processes; private is each one's own.
+            pss = [int(p.get("max_pss_kib") or 0) / 1024 for p in agents]
+            private = [int(p.get("max_private_kib") or 0) / 1024 for p in agents]
             rows.append({
                 "dds": args.dds, "n": n, "law": law, "steps": s["steps"],
                 "join_s": round(s["join_s"], 2), "first_step_s": round(s["first_step_s"], 2),
@@ -50,6 +53,7 @@ def main():
                 "stepping_s": round(s["stepping_s"], 2), "steps_per_s": round(s["steps_per_s_after_first"], 1),
                 "agent_cpu_s_per_step": round(statistics.mean(cpu) / s["steps"], 4),
                 "agent_rss_mib_mean": round(statistics.mean(rss), 1), "agent_rss_mib_max": round(max(rss), 1),
+                "agent_pss_mib_max": round(max(pss), 1), "agent_private_mib_max": round(max(private), 1),
                 "world_rss_mib": round(int(world["max_rss_kib"]) / 1024, 1),
                 "neighbour_misses": s["neighbour_misses"], "wall_s": round(wall, 1),
             })
@@ -61,7 +65,8 @@ def main():
     for r in targets:
         print(f"n=120 {r['law']}: discovery {r['discovery_s']} s (target <= 15 s), "
               f"4250 steps would take {4250 / r['steps_per_s']:.0f} s (target <= 60 s), "
-              f"RSS/agent {r['agent_rss_mib_max']} MiB (target <= 20 MiB)")
+              f"RSS/agent {r['agent_rss_mib_max']} MiB (target <= 20 MiB; PSS {r['agent_pss_mib_max']} MiB, "
+              f"private {r['agent_private_mib_max']} MiB)")
     print(f"wrote {args.out}")
 
 

@@ -14,5 +14,8 @@ misses=$(json "$WORK/run/summary.json" "d['neighbour_misses']")
 [ "$misses" = 0 ] || fail "neighbour_misses = $misses"
 cmp "$WORK/sim/final_state.csv" "$WORK/run/final_state.csv" || fail "final_state.csv differs from flocktrack sim"
 cmp "$WORK/sim/metrics.csv" "$WORK/run/metrics.csv" || fail "metrics.csv differs from flocktrack sim"
+# Every process's memory was sampled: 0 < private <= PSS <= RSS (KiB).
+awk -F, 'NR > 1 && !($8 > 0 && $8 <= $7 && $7 <= $6) { bad = bad " " $1 } END { if (bad) { print bad; exit 1 } }' \
+  "$WORK/run/logs/processes.csv" > "$WORK/memory_bad.txt" || fail "processes.csv memory columns off for:$(cat "$WORK/memory_bad.txt")"
 echo "PASS: $LAW, $AGENTS agents x $STEPS steps ($DDS world, $AGENT_DDS agents): bit-identical to flocktrack sim," \
   "steps/s $(json "$WORK/run/summary.json" "round(d['steps_per_s'],1)")"

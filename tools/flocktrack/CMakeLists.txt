@@ -4,6 +4,7 @@ add_executable(flocktrack
   progress.cpp
   sim_command.cpp
   run_command.cpp
+  process_memory.cpp
   report_command.cpp
 )
 target_link_libraries(flocktrack PRIVATE flocktrack::world flocktrack::agent flocktrack::io flocktrack::transport_select flocktrack::options)

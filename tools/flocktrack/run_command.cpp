@@ -26,6 +26,7 @@
 #include "flocktrack/io/state_csv.hpp"
 #include "flocktrack/io/stop_signal.hpp"
 #include "flocktrack/transport/backend.hpp"
+#include "process_memory.hpp"
 #include "progress.hpp"
 
 extern char** environ;
@@ -41,7 +42,19 @@ struct Child {
   std::string name;
   int exit_code = -1;  // -1 while running
   rusage usage{};      // CPU time and peak RSS, once exited
+  long max_pss_kib = 0, max_private_kib = 0;  // sampled while it runs (process_memory.hpp)
 };
+
+// Samples every running child's memory, keeping the peaks.
+void sample_memory(std::vector<Child>& children) {
+  for (Child& c : children) {
+    if (c.exit_code >= 0) continue;
+    if (const auto m = read_process_memory(c.pid)) {
+      c.max_pss_kib = std::max(c.max_pss_kib, m->pss_kib);
+      c.max_private_kib = std::max(c.max_private_kib, m->private_kib);
+    }
+  }
+}
 
 // Spawns `argv` with stdout to `stdout_fd` (or the log) and stderr to the log file.
 pid_t spawn(const std::vector<std::string>& argv, const fs::path& log, int stdout_fd) {
@@ -276,7 +289,12 @@ int run_command(int argc, const char* const* argv, const char*) {
   // Follow the world's progress lines until it exits.
   Progress progress(scenario.steps);
   bool interrupted = false;
+  auto next_sample = Clock::now();
   while (children[0].exit_code < 0) {
+    if (Clock::now() >= next_sample) {
+      sample_memory(children);
+      next_sample = Clock::now() + std::chrono::seconds(2);
+    }
     if (stop.load() && !interrupted) {
       interrupted = true;
       std::cerr << "\nflocktrack run: interrupted, stopping " << running(children) << " processes\n";
@@ -300,10 +318,13 @@ int run_command(int argc, const char* const* argv, const char*) {
   {
     // What each process cost (bench/distributed reads it).
     std::ofstream costs(logs / "processes.csv");
-    costs << "name,pid,exit_code,cpu_user_s,cpu_sys_s,max_rss_kib\n";
+    // max_rss counts shared library pages in full; max_pss shares them out
+    // (peaks sampled every 2 s while stepping), max_private is the process's own.
+    costs << "name,pid,exit_code,cpu_user_s,cpu_sys_s,max_rss_kib,max_pss_kib,max_private_kib\n";
     for (const Child& c : children)
       costs << c.name << "," << c.pid << "," << c.exit_code << "," << c.usage.ru_utime.tv_sec + c.usage.ru_utime.tv_usec * 1e-6
-            << "," << c.usage.ru_stime.tv_sec + c.usage.ru_stime.tv_usec * 1e-6 << "," << c.usage.ru_maxrss << "\n";
+            << "," << c.usage.ru_stime.tv_sec + c.usage.ru_stime.tv_usec * 1e-6 << "," << c.usage.ru_maxrss << ","
+            << c.max_pss_kib << "," << c.max_private_kib << "\n";
   }
   const int world_code = children[0].exit_code;
   int failed_agents = 0;
