@@ -54,7 +54,7 @@ NETNS_RUN = os.path.join(os.path.dirname(os.path.abspath(__file__)), "netns_run.
 
 def wire_run(args, scenario, law, n, steps, domain):
     """Runs one case in network namespaces; returns wire.json (dict) or None on failure."""
-    out = os.path.join(os.path.dirname(args.out) or ".", f"wire-{args.dds}-{law}-{n}")
+    out = os.path.join(args.runs, f"wire-{args.dds}-{law}-{n}")
     cmd = [NETNS_RUN, "--agents", str(n), "--law", law, "--steps", str(steps), "--dds", args.dds,
            "--out", out, "--build", args.build, "--scenario", scenario, "--domain", str(domain),
            "--timeout", "3000"]
@@ -185,6 +185,7 @@ def main():
     ap.add_argument("--steps", type=int, default=200)
     ap.add_argument("--dds", default="fastdds")
     ap.add_argument("--domain", type=int, default=170)
+    ap.add_argument("--runs", default="bench-out/runs", help="where each run's output folder goes")
     ap.add_argument("--out", default="bench-out/load.csv")
     ap.add_argument("--constant-density", action="store_true",
                     help="scale the initial box with sqrt(n), so every n starts at the scenario's density")
@@ -210,8 +211,8 @@ def main():
     for n in [int(x) for x in args.ns.split(",")]:
         for law in args.laws.split(","):
             steps = steps_for(n, law, args.steps)
-            out = os.path.join(os.path.dirname(args.out) or ".", f"load-{args.dds}-{law}-{n}")
-            scenario = scaled_scenario(args.scenario, n, os.path.dirname(args.out) or ".") \
+            out = os.path.join(args.runs, f"load-{args.dds}-{law}-{n}")
+            scenario = scaled_scenario(args.scenario, n, args.runs) \
                 if args.constant_density else args.scenario
             extra = ("--join-timeout", str(args.join_timeout)) + (("--cells", args.cells) if args.cells else ())
             try:
