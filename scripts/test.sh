@@ -13,7 +13,7 @@ bash scripts/setup.sh
 cmake --preset release
 cmake --build --preset release -j 2
 
-run_label() {  # anchored: -L is a regular expression, and slow120 must not match slow
+run_label() {  # anchored: -L is a regular expression, and "slow" must not match e.g. "slowish"
   echo "== ctest -L $1"
   ctest --test-dir build -L "^$1\$" --output-on-failure --no-tests=error "${@:2}"
 }
