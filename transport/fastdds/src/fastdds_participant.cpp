@@ -252,10 +252,14 @@ class FastWriter final : public RawWriter, private dds::DataWriterListener {
       throw std::runtime_error("fastdds: cannot create writer on " + name_);
     }
   }
-  void destroy() {
-    writer_->set_listener(nullptr);
-    publisher_->delete_datawriter(writer_);
-    core_->dp()->delete_publisher(publisher_);
+  void destroy() {  // idempotent: a failed re-creation leaves nothing to delete twice
+    if (writer_ != nullptr) {
+      writer_->set_listener(nullptr);
+      publisher_->delete_datawriter(writer_);
+      core_->dp()->delete_publisher(publisher_);
+    }
+    writer_ = nullptr;
+    publisher_ = nullptr;
   }
 
   void on_publication_matched(dds::DataWriter*, const dds::PublicationMatchedStatus& info) override {
@@ -331,10 +335,14 @@ class FastReader final : public RawReader, private dds::DataReaderListener {
       throw std::runtime_error("fastdds: cannot create reader on " + name_);
     }
   }
-  void destroy() {
-    reader_->set_listener(nullptr);
-    subscriber_->delete_datareader(reader_);
-    core_->dp()->delete_subscriber(subscriber_);
+  void destroy() {  // idempotent: a failed re-creation leaves nothing to delete twice
+    if (reader_ != nullptr) {
+      reader_->set_listener(nullptr);
+      subscriber_->delete_datareader(reader_);
+      core_->dp()->delete_subscriber(subscriber_);
+    }
+    reader_ = nullptr;
+    subscriber_ = nullptr;
   }
 
   void on_data_available(dds::DataReader*) override { core_->on_data(); }
