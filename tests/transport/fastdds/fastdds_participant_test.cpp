@@ -258,6 +258,33 @@ TEST(FastddsParticipant, PartitionsFilterAndChangeLive) {
   EXPECT_EQ(b->counters().snapshot().partition_changes, 1u);
 }
 
+// recreate=1 (set by the launcher for runs with Cyclone DDS agents): a
+// partition change deletes and recreates the endpoint, and what the reader had
+// received before is still handed out.
+TEST(FastddsParticipant, PartitionChangeByRecreationKeepsReceivedSamples) {
+  ::setenv("FLOCKTRACK_FASTDDS_TUNING", "recreate=1", 1);
+  const int d = test_domain(9);
+  auto a = make(d, "recreate-a");
+  auto b = make(d, "recreate-b");
+  ::unsetenv("FLOCKTRACK_FASTDDS_TUNING");
+  auto w = a->create_writer<ft::NeighborState>({"c1"});
+  auto r = b->create_reader<ft::NeighborState>({"c1"});
+  ASSERT_TRUE(eventually([&] { return r->matched_writers() == 1; }));
+  w->write({1, 20, {1, 1, 1}, {0, 0, 0}});
+  ASSERT_TRUE(eventually([&] { return b->wait_for_data(50ms); }));
+  w->set_partitions({"c2"});  // a new writer: step 20 is gone from every history but r's
+  w->write({1, 21, {2, 2, 2}, {0, 0, 0}});
+  r->set_partitions({"c2"});  // a new reader: step 20, received and not taken, must survive
+  std::vector<ft::NeighborState> got;
+  ASSERT_TRUE(eventually([&] {
+    r->take(got);
+    return std::any_of(got.begin(), got.end(), [](const ft::NeighborState& s) { return s.step == 21u; });
+  }));
+  EXPECT_TRUE(std::any_of(got.begin(), got.end(), [](const ft::NeighborState& s) { return s.step == 20u; }))
+      << "the sample received before the recreation was lost";
+  EXPECT_EQ(a->counters().snapshot().partition_changes, 1u);
+}
+
 TEST(FastddsParticipant, TransientLocalLateJoinerGetsLastSamplePerKey) {
   const int d = test_domain(3);
   auto a = make(d, "tl-a");
