@@ -69,8 +69,6 @@ std::string region_name(const CellIndex& c, const CellScheme& scheme) {
   return s;
 }
 
-std::string cell_of(const Vec& q, const CellScheme& scheme) { return cell_name(cell_index(q, scheme), scheme); }
-
 std::vector<CellIndex> cells_within(const Vec& q, double radius, const CellScheme& scheme) {
   CellIndex lo = {0, 0, 0}, hi = {0, 0, 0};
   for (int d = 0; d < scheme.dimensions; ++d) {

@@ -33,7 +33,7 @@ TEST(Cells, NamesFloorNegativeCoordinates) {
   EXPECT_EQ(fa::region_name(c, s), "rm1_0");                               // floor(-1/6) = -1
   EXPECT_EQ(fa::region_name(fa::CellIndex{-6, 5, 0}, s), "rm1_0");         // -6/6 = -1 exactly
   EXPECT_EQ(fa::region_name(fa::CellIndex{-7, 6, 0}, s), "rm2_1");
-  EXPECT_EQ(fa::cell_of(Vec(8.9, -9.0, 0), s), "c2_-3");
+  EXPECT_EQ(fa::cell_name(fa::cell_index(Vec(8.9, -9.0, 0), s), s), "c2_-3");
 }
 
 TEST(Cells, ThreeDimensionsNameAllAxes) {

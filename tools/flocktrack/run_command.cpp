@@ -137,7 +137,8 @@ int run_command(int argc, const char* const* argv, const char*) {
       .option("stagger-ms", "MS", "pause between agent starts", "10")
       .option("wave", "K", "start agents K at a time, each wave once the previous one has joined (0: all at once)", "20")
       .option("snapshot-every", "K", "write every agent's state every K steps", "50")
-      .option("cells", "SIDE,MARGIN,SLACK", "agents' range-limited discovery cells (m), passed to flocktrack-agent");
+      .option("cells", "SIDE,MARGIN,SLACK[,REGION]",
+              "agents' range-limited discovery cells (m, m, m, cells per region topic), passed to flocktrack-agent");
 
   io::Scenario scenario;
   std::string law, out_dir, dds;

@@ -26,7 +26,8 @@ struct Tuning {
   int hbresp_ms = 0;               // reader heartbeat response delay (Fast DDS default 5)
   bool wlp = false;                // writer liveliness protocol endpoints
   bool async = false;              // asynchronous publish mode
-  bool noack = false;              // readers send no positive ACKNACKs (Fast DDS extension)
+  bool noack = false;              // readers send no positive ACKNACKs (Fast DDS extension); an
+                                   // experiment only: it loses transient-local history (docs/discovery-fastdds.md)
   bool recreate = false;           // change partitions by recreating the endpoint, as Cyclone DDS must:
                                    // Cyclone 0.10 ignores a remote endpoint's live partition change
   bool lock_ids = true;            // claim participant indices with lock files

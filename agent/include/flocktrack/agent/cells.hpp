@@ -44,9 +44,6 @@ std::string cell_name(const CellIndex& cell, const CellScheme& scheme);
 // Subtopic name of the cell's region: "r<x>_<y>[_<z>]", minus signs as 'm'.
 std::string region_name(const CellIndex& cell, const CellScheme& scheme);
 
-// The cell holding q, by name.
-std::string cell_of(const Vec& q, const CellScheme& scheme);
-
 // Every cell that the ball of `radius` around q touches, sorted.
 std::vector<CellIndex> cells_within(const Vec& q, double radius, const CellScheme& scheme);
 
