@@ -6,6 +6,7 @@
 #   std::unique_ptr<flocktrack::transport::Participant>
 #   create_<name>_participant(const flocktrack::transport::ParticipantConfig&);
 # with no vendor header in it.
+add_subdirectory(inprocess)  # not a DDS vendor, so not in FLOCKTRACK_BACKENDS: always built
 set(FLOCKTRACK_BACKENDS "")
 set(FLOCKTRACK_BACKENDS_WITH_RUN_SUPPORT "")
 if(FLOCKTRACK_DDS STREQUAL "fastdds" OR FLOCKTRACK_DDS STREQUAL "both")
