@@ -48,6 +48,8 @@ void NeighbourGrid::search(std::span<const AgentState> agents, double reach, int
   out.indices.clear();
   if (n == 0) return;
 
+  if (!(reach > 0.0 && std::isfinite(reach)))  // 0 or NaN would make every cell count NaN below
+    throw std::invalid_argument("neighbour search: the range must be finite and > 0, got " + std::to_string(reach));
   const int m = dimensions == 3 ? 3 : 2;
   Vec lo = agents[0].q, hi = agents[0].q;
   for (const AgentState& a : agents) {
@@ -56,22 +58,28 @@ void NeighbourGrid::search(std::span<const AgentState> agents, double reach, int
     lo = lo.cwiseMin(a.q);
     hi = hi.cwiseMax(a.q);
   }
+  // Offsets from lo are taken halved: hi − lo overflows to +inf for finite
+  // positions near ±1e308, hi/2 − lo/2 cannot. Halving is exact, so for any
+  // ordinary flock the cells are the same as with (q − lo) / side.
+  auto half_offset = [&](const Vec& q, int d) { return q[d] * 0.5 - lo[d] * 0.5; };
   // Cells of side >= reach. A spread-out flock would need a huge dense grid, so
   // cap the cell count near 4n by growing the side (more candidates, same result).
+  // This ends: the counts are finite, and a side past the spread gives one cell.
   double side = reach;
   const double max_cells = 4.0 * n + 64.0;
   for (;;) {
     double cells = 1.0;
-    for (int d = 0; d < m; ++d) cells *= std::floor((hi[d] - lo[d]) / side) + 1.0;
+    for (int d = 0; d < m; ++d) cells *= std::floor(half_offset(hi, d) / (0.5 * side)) + 1.0;
     if (cells <= max_cells) break;
     side *= 2.0;
   }
   int dims[3] = {1, 1, 1};
-  for (int d = 0; d < m; ++d) dims[d] = static_cast<int>(std::floor((hi[d] - lo[d]) / side)) + 1;
+  for (int d = 0; d < m; ++d) dims[d] = static_cast<int>(std::floor(half_offset(hi, d) / (0.5 * side))) + 1;
   const int cell_count = dims[0] * dims[1] * dims[2];
 
   auto coord = [&](const Vec& q, int d) {
-    return std::min(dims[d] - 1, static_cast<int>(std::floor((q[d] - lo[d]) / side)));
+    const double c = std::floor(half_offset(q, d) / (0.5 * side));
+    return static_cast<int>(std::min(static_cast<double>(dims[d] - 1), c));
   };
 
   // Each agent's cell, computed once.

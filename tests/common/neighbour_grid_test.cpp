@@ -98,6 +98,33 @@ TEST(NeighbourGrid, VerySpreadOut) {
   }
 }
 
+TEST(NeighbourGrid, SpreadThatOverflowsADouble) {
+  // Issue 17.1: at ±1e308 the spread hi − lo is +inf, and the cell-count loop
+  // used to double the cell side forever. Finite positions must always end.
+  const double big = std::numeric_limits<double>::max();
+  for (int dims : {2, 3}) {
+    std::vector<AgentState> agents(6);
+    for (int i = 0; i < 6; ++i) agents[i].id = i;
+    agents[0].q.x() = -1e308;
+    agents[1].q.x() = 1e308;
+    agents[2].q = Vec(0, 0, 0);
+    agents[3].q = Vec(3, 0, 0);  // a pair within range in the middle
+    agents[4].q = Vec(-big, big, dims == 3 ? -big : 0);
+    agents[5].q = Vec(big, -big, dims == 3 ? big : 0);
+    check(agents, 9.0, dims);
+  }
+}
+
+TEST(NeighbourGrid, ZeroOrNonFiniteRangeIsAnError) {
+  // A reach of 0 made the cell count NaN, which no doubling of the side fixes.
+  std::vector<AgentState> agents(2);
+  agents[1].id = 1;
+  NeighbourGrid grid;
+  NeighbourLists lists;
+  for (double r : {0.0, -1.0, std::numeric_limits<double>::infinity(), std::numeric_limits<double>::quiet_NaN()})
+    EXPECT_THROW(grid.find(agents, r, 2, lists), std::invalid_argument) << "r = " << r;
+}
+
 TEST(NeighbourGrid, AgentsExactlyAtDistanceR) {
   // A square lattice of spacing exactly r (and r·(3/5, 4/5) diagonals in 2-D):
   // ||q_j − q_i|| = r is a neighbour (eq. 1 is ≤).
