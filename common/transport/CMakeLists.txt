@@ -4,6 +4,9 @@ add_library(flocktrack_transport
   counters.cpp
   serialized_size.cpp
   participant.cpp
+  domain_ports.cpp
+  lock_file.cpp
+  domain_lease.cpp
 )
 add_library(flocktrack::transport ALIAS flocktrack_transport)
 target_include_directories(flocktrack_transport PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/../include)

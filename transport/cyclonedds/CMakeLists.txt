@@ -25,12 +25,13 @@ set_source_files_properties(${gen_dir}/flocktrack.c PROPERTIES COMPILE_OPTIONS "
 add_library(flocktrack_cyclonedds
   src/cyclonedds_participant.cpp
   src/cyclonedds_config.cpp
+  src/bind_pin.cpp
   ${gen_dir}/flocktrack.c
 )
 add_library(flocktrack::cyclonedds ALIAS flocktrack_cyclonedds)
 target_include_directories(flocktrack_cyclonedds
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
-  PRIVATE ${gen_dir})
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${gen_dir})
 target_link_libraries(flocktrack_cyclonedds
   PUBLIC flocktrack::transport
   PRIVATE CycloneDDS::ddsc flocktrack::options)

@@ -1,11 +1,11 @@
 // The Cyclone DDS XML configuration a participant's domain is created with.
 // See docs/discovery-cyclonedds.md for why each value is what it is.
-#include <algorithm>
 #include <arpa/inet.h>
 #include <sstream>
 #include <string>
 
 #include "flocktrack/cyclonedds/cyclonedds_participant.hpp"
+#include "flocktrack/transport/domain_ports.hpp"
 
 namespace flocktrack::transport {
 namespace {
@@ -35,8 +35,9 @@ bool is_ip_address(const std::string& s) {
 std::string cyclonedds_config_xml(const ParticipantConfig& config) {
   // Participant indices 0..max_index are probed by unicast discovery: each
   // participant sends its SPDP announcement to the discovery port of every
-  // index on every peer, so the range is as small as the run allows.
-  const int max_index = std::max(9, config.max_participants + 1);
+  // index on every peer. The same indices as the Fast DDS backend's, so that
+  // in mixed runs each vendor announces to every index the other may take.
+  const int max_index = domain_ports::index_count(config.max_participants) - 1;
   const bool unicast_discovery = !config.multicast || !config.peers.empty();
   const bool loopback = config.interface_address == "127.0.0.1" || config.interface_address == "lo";
 
@@ -68,6 +69,15 @@ std::string cyclonedds_config_xml(const ParticipantConfig& config) {
     }
     x << "</Peers>";
   }
+  // The project's port plan (domain_ports.hpp), the Fast DDS backend's too:
+  // every domain owns a slice that holds all of its participant indices.
+  namespace dp = domain_ports;
+  x << "<Ports><Base>" << dp::kPortBase << "</Base><DomainGain>" << dp::kDomainGain << "</DomainGain>"
+    << "<ParticipantGain>" << dp::kParticipantGain << "</ParticipantGain>"
+    << "<MulticastMetaOffset>" << dp::kMulticastMetaOffset << "</MulticastMetaOffset>"
+    << "<UnicastMetaOffset>" << dp::kUnicastMetaOffset << "</UnicastMetaOffset>"
+    << "<MulticastDataOffset>" << dp::kMulticastUserOffset << "</MulticastDataOffset>"
+    << "<UnicastDataOffset>" << dp::kUnicastUserOffset << "</UnicastDataOffset></Ports>";
   // Periodic participant announcements go to every participant index of
   // every peer: (max_index + 1) datagrams per participant per interval. Keep
   // Cyclone's 30 s; a shorter interval (2 s was tried) multiplied the

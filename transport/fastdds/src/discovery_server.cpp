@@ -11,8 +11,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
-#include <map>
-#include <mutex>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -23,15 +22,52 @@
 namespace flocktrack::transport::fastdds {
 namespace {
 
-std::mutex g_mutex;
-std::map<pid_t, std::string> g_xml_files;
+// True when a UDPv4 socket of this host is bound to `port` (on any address).
+// Read from /proc/net/udp rather than probed by bind(), which would hold the
+// port for a moment and could make the server's own bind fail.
+bool udp_port_bound(std::uint16_t port) {
+  std::ifstream table("/proc/net/udp");
+  std::string line;
+  std::getline(table, line);  // header
+  while (std::getline(table, line)) {
+    // "  sl  local_address rem_address ...": local_address is ADDR:PORT in hex.
+    std::istringstream fields(line);
+    std::string slot, local;
+    fields >> slot >> local;
+    const auto colon = local.find(':');
+    if (colon != std::string::npos && std::stoul(local.substr(colon + 1), nullptr, 16) == port) return true;
+  }
+  return false;
+}
 
-void forget(pid_t pid) {
-  std::lock_guard<std::mutex> lock(g_mutex);
-  const auto it = g_xml_files.find(pid);
-  if (it == g_xml_files.end()) return;
-  ::unlink(it->second.c_str());
-  g_xml_files.erase(it);
+// The server's XML, created 0600 under a unique name (never through a
+// planted symlink).
+std::string write_xml(const std::string& text, std::uint16_t port) {
+  const char* tmp = std::getenv("TMPDIR");
+  std::string path = std::string(tmp != nullptr && *tmp ? tmp : "/tmp") + "/flocktrack-fastdds-server-" +
+                     std::to_string(port) + "-XXXXXX.xml";
+  const int fd = ::mkstemps(path.data(), 4);
+  if (fd < 0) throw std::runtime_error("fastdds: cannot create " + path + ": " + std::strerror(errno));
+  const bool ok = ::write(fd, text.data(), text.size()) == static_cast<ssize_t>(text.size());
+  ::close(fd);
+  if (!ok) {
+    ::unlink(path.c_str());
+    throw std::runtime_error("fastdds: cannot write " + path);
+  }
+  return path;
+}
+
+void reap(pid_t pid, int grace_ms) {
+  ::kill(pid, SIGTERM);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(grace_ms);
+  int status = 0;
+  while (std::chrono::steady_clock::now() < deadline) {
+    const pid_t r = ::waitpid(pid, &status, WNOHANG);
+    if (r == pid || r < 0) return;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ::kill(pid, SIGKILL);
+  ::waitpid(pid, &status, 0);
 }
 
 // UDPv4 only (no SHM), allow-listed to `address`; user traffic on port+1.
@@ -75,17 +111,14 @@ pid_t start_discovery_server(const std::string& address_in, std::uint16_t port) 
   const char* exe = "/usr/bin/fast-discovery-server";
   if (::access(exe, X_OK) != 0) throw std::runtime_error(std::string("fastdds: ") + exe + " not found (apt install fastdds-tools)");
   const std::string address = fastdds_impl::resolve_ipv4(address_in.empty() ? "127.0.0.1" : address_in);
-  const char* tmp = std::getenv("TMPDIR");
-  const std::string xml = std::string(tmp != nullptr && *tmp ? tmp : "/tmp") + "/flocktrack-fastdds-server-" +
-                          std::to_string(::getpid()) + "-" + std::to_string(port) + ".xml";
-  {
-    std::ofstream f(xml);
-    f << server_xml(address, port);
-    if (!f) throw std::runtime_error("fastdds: cannot write " + xml);
-  }
   const std::string port_s = std::to_string(port);
+  if (udp_port_bound(port)) throw std::runtime_error("fastdds: discovery server port " + port_s + " is busy");
+  const std::string xml = write_xml(server_xml(address, port), port);
   const pid_t pid = ::fork();
-  if (pid < 0) throw std::runtime_error(std::string("fastdds: fork failed: ") + std::strerror(errno));
+  if (pid < 0) {
+    ::unlink(xml.c_str());
+    throw std::runtime_error(std::string("fastdds: fork failed: ") + std::strerror(errno));
+  }
   if (pid == 0) {
     const int null = ::open("/dev/null", O_RDWR);
     if (null >= 0) {
@@ -99,36 +132,28 @@ pid_t start_discovery_server(const std::string& address_in, std::uint16_t port) 
             static_cast<char*>(nullptr));
     ::_exit(127);
   }
-  // Give it a moment and make sure it did not die on a busy port.
-  for (int i = 0; i < 20; ++i) {
+  // Once it listens on its port it has read the XML: remove it then, so that
+  // nothing is left behind however the run ends (even if this process is
+  // killed later).
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  bool listening = false, exited = false;
+  while (!listening && !exited && std::chrono::steady_clock::now() < deadline) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
     int status = 0;
-    if (::waitpid(pid, &status, WNOHANG) == pid) {
-      ::unlink(xml.c_str());
-      throw std::runtime_error("fastdds: fast-discovery-server exited at start (port " + port_s + " busy?)");
-    }
+    exited = ::waitpid(pid, &status, WNOHANG) == pid;
+    listening = !exited && udp_port_bound(port);
   }
-  std::lock_guard<std::mutex> lock(g_mutex);
-  g_xml_files[pid] = xml;  // removed by stop_discovery_server
+  ::unlink(xml.c_str());
+  if (exited) throw std::runtime_error("fastdds: fast-discovery-server exited at start (port " + port_s + " busy?)");
+  if (!listening) {
+    reap(pid, 1000);
+    throw std::runtime_error("fastdds: fast-discovery-server did not open port " + port_s + " within 10 s");
+  }
   return pid;
 }
 
 void stop_discovery_server(pid_t pid, int grace_ms) {
-  if (pid <= 0) return;
-  ::kill(pid, SIGTERM);
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(grace_ms);
-  int status = 0;
-  while (std::chrono::steady_clock::now() < deadline) {
-    const pid_t r = ::waitpid(pid, &status, WNOHANG);
-    if (r == pid || r < 0) {
-      forget(pid);
-      return;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  ::kill(pid, SIGKILL);
-  ::waitpid(pid, &status, 0);
-  forget(pid);
+  if (pid > 0) reap(pid, grace_ms);
 }
 
 }  // namespace flocktrack::transport::fastdds

@@ -416,6 +416,15 @@ dds::DomainParticipantQos participant_qos(const ParticipantConfig& config, const
   auto& builtin = wire.builtin;
   const std::string bind = iface.empty() ? "0.0.0.0" : iface;
   const int domain = config.domain_id;
+  // The project's port plan (domain_ports.hpp), also where Fast DDS computes
+  // ports itself (an index it picks, multicast locators).
+  wire.port.portBase = domain_ports::kPortBase;
+  wire.port.domainIDGain = domain_ports::kDomainGain;
+  wire.port.participantIDGain = domain_ports::kParticipantGain;
+  wire.port.offsetd0 = domain_ports::kMulticastMetaOffset;
+  wire.port.offsetd1 = domain_ports::kUnicastMetaOffset;
+  wire.port.offsetd2 = domain_ports::kMulticastUserOffset;
+  wire.port.offsetd3 = domain_ports::kUnicastUserOffset;
   if (index >= 0) {
     wire.participant_id = index;
     builtin.metatrafficUnicastLocatorList.clear();
@@ -487,8 +496,14 @@ std::unique_ptr<Participant> create_fastdds_participant(const ParticipantConfig&
 
   const Tuning tuning = Tuning::from_environment();
   const std::vector<std::string> servers = discovery_servers_from_environment();
-  if (config.domain_id < 0 || config.domain_id > 232)
-    throw std::invalid_argument("fastdds: domain id must be 0..232, got " + std::to_string(config.domain_id));
+  // Every port of the domain, for every index a participant may claim, must
+  // stay inside the domain's own slice: the next domain's participants must
+  // never hear this one.
+  domain_ports::check_plan(config.domain_id, config.max_participants);
+  const int limit = config.max_participants + tuning.peer_slack;
+  if (std::string e = domain_ports::index_count_error(limit); !e.empty())
+    throw std::invalid_argument("fastdds: max participants " + std::to_string(config.max_participants) +
+                                " + peer_slack " + std::to_string(tuning.peer_slack) + ": " + e);
 
   // Participant index: claimed per host so that the unicast ports are the
   // well-known ones the peers announce to.
@@ -496,7 +511,6 @@ std::unique_ptr<Participant> create_fastdds_participant(const ParticipantConfig&
   int index = -1;
   if (tuning.lock_ids) {
     const std::string bind = config.interface_address.empty() ? "" : resolve_ipv4(config.interface_address);
-    const int limit = config.max_participants + tuning.peer_slack;
     index = lease->claim(config.domain_id, limit, bind, tuning.id_dir);
     if (index < 0)
       throw std::runtime_error("fastdds: no free participant index in 0.." + std::to_string(limit - 1) +

@@ -1,10 +1,8 @@
 #include "fastdds_settings.hpp"
 
 #include <arpa/inet.h>
-#include <fcntl.h>
 #include <netdb.h>
 #include <netinet/in.h>
-#include <sys/file.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
@@ -104,33 +102,22 @@ std::string resolve_ipv4(const std::string& host) {
   return buf;
 }
 
-IndexLease::~IndexLease() {
-  if (fd_ >= 0) ::close(fd_);  // releases the flock
+std::string index_lock_path(const std::string& dir, int domain, int index) {
+  return (dir.empty() ? default_lock_dir() : dir) + "/flocktrack-fastdds-d" + std::to_string(domain) + "-p" +
+         std::to_string(index) + ".lock";
 }
 
-int IndexLease::claim(int domain, int limit, const std::string& bind_address, const std::string& dir_in) {
-  std::string dir = dir_in;
-  if (dir.empty()) {
-    const char* tmp = std::getenv("TMPDIR");
-    dir = (tmp != nullptr && *tmp != '\0') ? tmp : "/tmp";
-  }
+int IndexLease::claim(int domain, int limit, const std::string& bind_address, const std::string& dir) {
   for (int i = 0; i < limit; ++i) {
-    const std::string path =
-        dir + "/flocktrack-fastdds-d" + std::to_string(domain) + "-p" + std::to_string(i) + ".lock";
-    const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666);
-    if (fd < 0) continue;
-    if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
-      ::close(fd);
-      continue;
-    }
+    LockFile lock;
+    if (!lock.try_claim(index_lock_path(dir, domain, i))) continue;
     // Locked: no flocktrack process of this host has index i. Something
-    // else (another DDS application) may still hold its ports.
+    // else (another DDS application, a Cyclone DDS participant) may still
+    // hold its ports.
     if (!udp_port_free(bind_address, metatraffic_unicast_port(domain, i)) ||
-        !udp_port_free(bind_address, user_unicast_port(domain, i))) {
-      ::close(fd);
-      continue;
-    }
-    fd_ = fd;
+        !udp_port_free(bind_address, user_unicast_port(domain, i)))
+      continue;  // the lock and its file go with `lock`
+    lock_ = std::move(lock);
     index_ = i;
     return i;
   }

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "flocktrack/transport/domain_ports.hpp"
+#include "flocktrack/transport/lock_file.hpp"
 #include "flocktrack/transport/participant.hpp"
 
 namespace flocktrack::transport::fastdds_impl {
@@ -20,7 +22,7 @@ struct Tuning {
   int init_period_ms = 200;        // ... and their period
   int rcvbuf = 0;                  // UDP socket buffers, 0 = OS default
   int sndbuf = 0;
-  int peer_slack = 8;              // extra participant indices probed beyond max_participants
+  int peer_slack = domain_ports::kIndexSlack;  // extra participant indices probed beyond max_participants
   int hb_ms = 1000;                // reliable data-writer heartbeat period
   int nack_ms = 0;                 // writer nack response delay (Fast DDS default 5)
   int hbresp_ms = 0;               // reader heartbeat response delay (Fast DDS default 5)
@@ -32,7 +34,7 @@ struct Tuning {
                                    // Cyclone 0.10 ignores a remote endpoint's live partition change
   bool lock_ids = true;            // claim participant indices with lock files
   int ds_sync_ms = 250;            // discovery-server client sync period
-  std::string id_dir;              // lock file directory, default $TMPDIR or /tmp
+  std::string id_dir;              // lock file directory, default default_lock_dir()
 
   static Tuning from_environment();  // throws std::invalid_argument on a bad knob
   std::string describe() const;
@@ -43,34 +45,33 @@ struct Endpoint {
   std::uint16_t port = 0;
 };
 
-// Well-known RTPS ports (spec defaults: PB 7400, DG 250, PG 2, d0 0, d1 10, d3 11).
-inline std::uint16_t metatraffic_unicast_port(int domain, int index) {
-  return static_cast<std::uint16_t>(7400 + 250 * domain + 10 + 2 * index);
-}
-inline std::uint16_t user_unicast_port(int domain, int index) {
-  return static_cast<std::uint16_t>(7400 + 250 * domain + 11 + 2 * index);
-}
-inline std::uint16_t metatraffic_multicast_port(int domain) { return static_cast<std::uint16_t>(7400 + 250 * domain); }
+// The RTPS ports of the project's plan (flocktrack/transport/domain_ports.hpp),
+// which the Cyclone DDS backend uses too.
+using domain_ports::metatraffic_multicast_port;
+using domain_ports::metatraffic_unicast_port;
+using domain_ports::user_unicast_port;
 
 // Resolves "host" or "host:port" (IPv4) -> dotted address; throws std::invalid_argument.
 std::string resolve_ipv4(const std::string& host);
 
-// A participant index claimed on this host: the lock file stays locked for
-// the lifetime of the object (and of the process, if it dies).
+// A participant index claimed on this host: the lock file
+// <dir>/flocktrack-fastdds-d<domain>-p<index>.lock stays locked for the
+// lifetime of the object (and of the process, if it dies) and is removed on
+// release (see LockFile for why that keeps the claim exclusive).
 class IndexLease {
  public:
-  IndexLease() = default;
-  IndexLease(const IndexLease&) = delete;
-  IndexLease& operator=(const IndexLease&) = delete;
-  ~IndexLease();
   // Claims the lowest free index in [0, limit) whose two unicast ports are
   // free on `bind_address`. Returns -1 when none is free.
   int claim(int domain, int limit, const std::string& bind_address, const std::string& dir);
   int index() const { return index_; }
+  const std::string& path() const { return lock_.path(); }
 
  private:
-  int fd_ = -1;
+  LockFile lock_;
   int index_ = -1;
 };
+
+// The lock file of `index` on `domain` in `dir` ("" = default_lock_dir()).
+std::string index_lock_path(const std::string& dir, int domain, int index);
 
 }  // namespace flocktrack::transport::fastdds_impl

@@ -3,6 +3,7 @@
 #include <string>
 
 #include "flocktrack/fastdds/fastdds_participant.hpp"
+#include "flocktrack/transport/domain_ports.hpp"
 
 namespace flocktrack::transport {
 namespace {
@@ -48,8 +49,10 @@ std::unique_ptr<RunSupport> start_fastdds_run_support(const RunSupportRequest& r
   const bool wanted = mode == "server" || (mode == "auto" && request.participants > kDiscoveryServerFrom);
   if (request.mixed_vendors) return std::make_unique<InteropSupport>();
   if (!wanted) return nullptr;
-  // One server port per domain, so runs on different domains do not share one.
-  const auto port = static_cast<std::uint16_t>(11811 + request.domain_id);
+  // The server's ports are the last two of the domain's own slice, so runs on
+  // different domains never share one and no participant index reaches them.
+  domain_ports::check_plan(request.domain_id, request.participants);
+  const std::uint16_t port = domain_ports::discovery_server_port(request.domain_id);
   return std::make_unique<DiscoveryServerSupport>("127.0.0.1", port);
 }
 
