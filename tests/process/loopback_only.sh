@@ -1,15 +1,17 @@
 #!/usr/bin/env bash
-# Every DDS socket of a run is bound to loopback, and a capture on the
-# machine's outside interface sees none of the run's packets (DESIGN §6b).
+# Every UDP socket of every process of a run (launcher, world, agents and a
+# discovery server if any) is bound to 127.x, and a capture on the machine's
+# outside interface sees none of the run's packets (DESIGN §6b, issue 17
+# item 10: Cyclone DDS 0.10 bound 10 of 15 sockets to 0.0.0.0).
 source "$(dirname "$0")/lib.sh"
 DOMAIN=$1 DDS=${2:-fastdds}
 fresh_work
-[ "$DDS" = cyclonedds ] && ALLOW_ANY=1
-# The RTPS ports of this domain (7400 + 250 d ...) and the discovery server's.
-lo_port=$((7400 + 250 * DOMAIN)) hi_port=$((7400 + 250 * DOMAIN + 249))
+# The ports of this domain: 7400 + 700 d .. + 699, its discovery server's
+# included (common/include/flocktrack/transport/domain_ports.hpp).
+lo_port=$((7400 + 700 * DOMAIN)) hi_port=$((7400 + 700 * DOMAIN + 699))
 outside=$(ip -o route get 1.1.1.1 2>/dev/null | awk '{for (i = 1; i < NF; i++) if ($i == "dev") print $(i + 1)}' || true)
 if [ -n "$outside" ] && command -v tcpdump > /dev/null; then
-  start_capture "$outside" "udp and (portrange $lo_port-$hi_port or port $((11811 + DOMAIN)))"
+  start_capture "$outside" "udp and portrange $lo_port-$hi_port"
 fi
 "$BIN/flocktrack" run --scenario "$SRC/scenarios/sine.pbtxt" --law multi --agents 4 --steps 1500 --dds "$DDS" \
   --domain "$DOMAIN" --out "$WORK/run" > "$WORK/launcher.txt" 2>&1 &
@@ -19,16 +21,27 @@ for _ in $(seq 1 600); do
   [ -s "$WORK/run/metrics.csv" ] && [ "$(wc -l < "$WORK/run/metrics.csv")" -gt 20 ] && break
   sleep 0.5
 done
-pids=$(awk '{print $2}' "$WORK/run/logs/pids.txt" | paste -sd'|')
-[ -n "$pids" ] || fail "no pids"
-sockets=$(ss -uanp 2>/dev/null | grep -cE "pid=($pids)," || true)
-[ "$sockets" -gt 0 ] || fail "found no UDP socket of the run (ss -uanp)"
-check_loopback_only "$pids"
-wait $launcher || fail "run failed"
+[ -s "$WORK/run/logs/pids.txt" ] || fail "no pids.txt"
+# The launcher and all its descendants.
+tree=$launcher frontier=$launcher
+while [ -n "$frontier" ]; do
+  frontier=$(pgrep -P "$(echo "$frontier" | paste -sd,)" || true)
+  [ -n "$frontier" ] && tree="$tree $frontier"
+done
+pids=$(echo $tree | tr ' ' '\n' | sort -u | paste -sd'|')
+for p in $(awk '{print $2}' "$WORK/run/logs/pids.txt"); do
+  echo "$tree" | tr ' ' '\n' | grep -qx "$p" || fail "process $p of pids.txt is not a child of the launcher"
+done
+ss -uanp 2>/dev/null | grep -E "pid=($pids)," > "$WORK/sockets.txt" || true
+sockets=$(grep -c . "$WORK/sockets.txt" || true)
+[ "$sockets" -ge 5 ] || fail "found only $sockets UDP sockets of the run (ss -uanp): $(cat "$WORK/sockets.txt")"
+bad=$(awk '{print $4}' "$WORK/sockets.txt" | grep -vE '^127\.' || true)
+[ -z "$bad" ] || fail "$(echo "$bad" | wc -l) of $sockets UDP sockets bound outside 127.x ($DDS): $(echo $bad)"
+wait $launcher || fail "run failed: $(tail -3 "$WORK/launcher.txt")"
 trap - EXIT
 seen=none
 if [ -n "${CAPTURE_PID:-}" ]; then
   seen=$(stop_capture)
   [ "$seen" = 0 ] || fail "$seen DDS packets of the run on $outside: $(head -3 "$CAPTURE_OUT")"
 fi
-echo "PASS: $sockets UDP sockets of the run, all on loopback ($DDS); packets on ${outside:-no outside interface}: $seen"
+echo "PASS: $sockets UDP sockets of the run, all bound to 127.x ($DDS); packets on ${outside:-no outside interface}: $seen"

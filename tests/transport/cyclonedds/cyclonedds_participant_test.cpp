@@ -2,8 +2,9 @@
 // (they share the process's Cyclone domain) and a child process (this binary
 // re-executed as an echo peer) for the cross-process wire path.
 //
-// Every test case has its own domain id (150+) so that test cases run in
-// parallel by ctest, and concurrent tests of other backends, never meet.
+// Every test case has its own domain id (10..29) so that test cases run in
+// parallel by ctest, and concurrent tests of other backends (Fast DDS 67..79,
+// process tests 40..66), never meet.
 #include <gtest/gtest.h>
 
 #include <bit>
@@ -16,6 +17,7 @@
 #include <fstream>
 #include <functional>
 #include <set>
+#include <stdexcept>
 #include <sstream>
 #include <string>
 #include <sys/wait.h>
@@ -218,19 +220,44 @@ void round_trip(ft::Participant& p, const std::vector<T>& samples) {
 }  // namespace
 
 TEST(CycloneDdsConfig, DefaultConfigPinsLoopbackWithoutMulticast) {
-  const std::string xml = ft::cyclonedds_config_xml(config(150, "x"));
+  const std::string xml = ft::cyclonedds_config_xml(config(10, "x"));
   EXPECT_NE(xml.find("<NetworkInterface address=\"127.0.0.1\"/>"), std::string::npos) << xml;
   EXPECT_NE(xml.find("<AllowMulticast>false</AllowMulticast>"), std::string::npos) << xml;
   EXPECT_NE(xml.find("<Peer address=\"127.0.0.1\"/>"), std::string::npos) << xml;
   EXPECT_NE(xml.find("<ParticipantIndex>auto</ParticipantIndex>"), std::string::npos) << xml;
   EXPECT_NE(xml.find("<SharedMemory><Enable>false</Enable></SharedMemory>"), std::string::npos) << xml;
-  ft::ParticipantConfig c = config(150, "x");
+  ft::ParticipantConfig c = config(10, "x");
   c.max_participants = 130;
-  EXPECT_NE(ft::cyclonedds_config_xml(c).find("<MaxAutoParticipantIndex>131<"), std::string::npos);
+  // The same indices as the Fast DDS backend probes (domain_ports::index_count).
+  EXPECT_NE(ft::cyclonedds_config_xml(c).find("<MaxAutoParticipantIndex>137<"), std::string::npos);
+}
+
+// Issue 17, item 8: both vendors map a domain to the same ports, and with the
+// project's domain gain (700, not the spec's 250) every index of a large run
+// stays inside its own domain's ports.
+TEST(CycloneDdsConfig, UsesTheProjectsPortPlan) {
+  const std::string xml = ft::cyclonedds_config_xml(config(10, "x"));
+  EXPECT_NE(xml.find("<Ports><Base>7400</Base><DomainGain>700</DomainGain><ParticipantGain>2</ParticipantGain>"
+                     "<MulticastMetaOffset>0</MulticastMetaOffset><UnicastMetaOffset>10</UnicastMetaOffset>"
+                     "<MulticastDataOffset>1</MulticastDataOffset><UnicastDataOffset>11</UnicastDataOffset></Ports>"),
+            std::string::npos)
+      << xml;
+}
+
+TEST(CycloneDdsParticipant, DomainPlanIsEnforced) {
+  try {
+    make(83, "x");
+    ADD_FAILURE() << "domain 83 accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("83"), std::string::npos) << e.what();
+  }
+  ft::ParticipantConfig c = config(11, "x");
+  c.max_participants = 337;
+  EXPECT_THROW(ft::create_cyclonedds_participant(c), std::invalid_argument);
 }
 
 TEST(CycloneDdsConfig, ContainerModeUsesGivenPeersAndInterface) {
-  ft::ParticipantConfig c = config(150, "x");
+  ft::ParticipantConfig c = config(10, "x");
   c.interface_address = "";
   c.peers = {"world", "10.5.0.3"};
   c.multicast = true;
@@ -242,13 +269,13 @@ TEST(CycloneDdsConfig, ContainerModeUsesGivenPeersAndInterface) {
   EXPECT_NE(ft::cyclonedds_config_xml(c).find("<NetworkInterface name=\"eth1\"/>"), std::string::npos);
 }
 
-// Network hygiene (DESIGN §6b): in the default configuration every UDP socket
-// of this process is bound to 127.0.0.1 or (Cyclone 0.10's receive sockets,
-// which cannot be told otherwise) the IPv4 wildcard; none to an address of
-// another interface, none IPv6, and discovery still works over loopback.
+// Network hygiene (DESIGN §6b, issue 17 item 10): in the default
+// configuration every UDP socket of this process is bound to 127.0.0.1 (Cyclone
+// 0.10 binds its receive sockets to the wildcard by itself: bind_pin.hpp),
+// none IPv6, and discovery still works over loopback.
 TEST(CycloneDdsParticipant, DefaultModeBindsOnlyLoopback) {
-  auto a = make(151, "a");
-  auto b = make(151, "b");
+  auto a = make(11, "a");
+  auto b = make(11, "b");
   auto w = a->create_writer<ft::NeighborState>();
   auto r = b->create_reader<ft::NeighborState>();
   ASSERT_TRUE(wait_matched(*a, *w, 1));
@@ -281,17 +308,12 @@ TEST(CycloneDdsParticipant, DefaultModeBindsOnlyLoopback) {
   const auto v6 = sockets("/proc/net/udp6");
   EXPECT_TRUE(v6.empty());
   ASSERT_FALSE(v4.empty());
-  int loopback_bound = 0;
-  for (const std::string& loc : v4) {
-    const std::string addr = loc.substr(0, loc.find(':'));
-    EXPECT_TRUE(addr == "0100007F" || addr == "00000000") << "socket bound to " << loc;
-    loopback_bound += addr == "0100007F";
-  }
-  EXPECT_GE(loopback_bound, 1);  // the transmit socket: nothing can leave loopback
+  EXPECT_GE(v4.size(), 3u);  // discovery and data receive sockets, the transmit socket
+  for (const std::string& loc : v4) EXPECT_EQ(loc.substr(0, loc.find(':')), "0100007F") << "socket bound to " << loc;
 }
 
 TEST(CycloneDdsParticipant, EveryTopicRoundTripsThroughAnotherProcess) {
-  const int domain = 152;
+  const int domain = 12;
   Child child(domain);
   ASSERT_GT(child.pid(), 0);
   auto p = make(domain, "test");
@@ -305,8 +327,8 @@ TEST(CycloneDdsParticipant, EveryTopicRoundTripsThroughAnotherProcess) {
 }
 
 TEST(CycloneDdsParticipant, PartitionsFilter) {
-  auto a = make(153, "a");
-  auto b = make(153, "b");
+  auto a = make(13, "a");
+  auto b = make(13, "b");
   auto w = a->create_writer<ft::NeighborState>({"c1"});
   auto r1 = b->create_reader<ft::NeighborState>({"c1"});
   auto r12 = b->create_reader<ft::NeighborState>({"c0", "c1", "c2"});
@@ -328,8 +350,8 @@ TEST(CycloneDdsParticipant, PartitionsFilter) {
 }
 
 TEST(CycloneDdsParticipant, ReaderSetPartitionsSwitchesAndKeepsWhatItReceived) {
-  auto a = make(154, "a");
-  auto b = make(154, "b");
+  auto a = make(14, "a");
+  auto b = make(14, "b");
   auto w1 = a->create_writer<ft::NeighborState>({"c1"});
   auto w2 = a->create_writer<ft::NeighborState>({"c2"});
   auto r = b->create_reader<ft::NeighborState>({"c1"});
@@ -382,8 +404,8 @@ TEST(CycloneDdsParticipant, ReaderSetPartitionsSwitchesAndKeepsWhatItReceived) {
 }
 
 TEST(CycloneDdsParticipant, WriterSetPartitionsMovesItsSamples) {
-  auto a = make(155, "a");
-  auto b = make(155, "b");
+  auto a = make(15, "a");
+  auto b = make(15, "b");
   auto w = a->create_writer<ft::Body>({"a1"});
   auto r1 = b->create_reader<ft::Body>({"a1"});
   auto r2 = b->create_reader<ft::Body>({"a2"});
@@ -403,7 +425,7 @@ TEST(CycloneDdsParticipant, WriterSetPartitionsMovesItsSamples) {
 }
 
 TEST(CycloneDdsParticipant, TransientLocalLateJoinerGetsLastSamplesPerKey) {
-  auto a = make(156, "a");
+  auto a = make(16, "a");
   auto ws = a->create_writer<ft::NeighborState>();  // depth 2
   auto wj = a->create_writer<ft::JoinRequest>();    // depth 1
   auto wc = a->create_writer<ft::RunConfig>();      // unkeyed, depth 1
@@ -416,7 +438,7 @@ TEST(CycloneDdsParticipant, TransientLocalLateJoinerGetsLastSamplesPerKey) {
     }
     wc->write({step, "s", "nocom", static_cast<std::int32_t>(step)});
   }
-  auto b = make(156, "b");  // late joiner
+  auto b = make(16, "b");  // late joiner
   auto rs = b->create_reader<ft::NeighborState>();
   auto rj = b->create_reader<ft::JoinRequest>();
   auto rc = b->create_reader<ft::RunConfig>();
@@ -444,8 +466,8 @@ TEST(CycloneDdsParticipant, TransientLocalLateJoinerGetsLastSamplesPerKey) {
 }
 
 TEST(CycloneDdsParticipant, FiftyKeysKept) {
-  auto a = make(157, "a");
-  auto b = make(157, "b");
+  auto a = make(17, "a");
+  auto b = make(17, "b");
   auto w = a->create_writer<ft::NeighborState>();
   auto live = b->create_reader<ft::NeighborState>();
   ASSERT_TRUE(wait_matched(*a, *w, 1));
@@ -473,8 +495,8 @@ TEST(CycloneDdsParticipant, FiftyKeysKept) {
 }
 
 TEST(CycloneDdsParticipant, CountersCountSamplesBytesAndDiscovery) {
-  auto a = make(158, "a");
-  auto b = make(158, "b");
+  auto a = make(18, "a");
+  auto b = make(18, "b");
   EXPECT_EQ(a->vendor(), "cyclonedds");
   auto w = a->create_writer<ft::JoinRequest>();
   auto r = b->create_reader<ft::JoinRequest>();
@@ -507,7 +529,7 @@ TEST(CycloneDdsParticipant, CountersCountSamplesBytesAndDiscovery) {
 }
 
 TEST(CycloneDdsParticipant, WaitForDataTimesOutWithoutData) {
-  auto a = make(159, "a");
+  auto a = make(19, "a");
   auto r = a->create_reader<ft::RunStatus>();
   const auto t0 = std::chrono::steady_clock::now();
   EXPECT_FALSE(a->wait_for_data(100ms));
@@ -518,7 +540,7 @@ TEST(CycloneDdsParticipant, WaitForDataTimesOutWithoutData) {
 
 TEST(CycloneDdsParticipant, TwoParticipantsAcrossProcessesMatchForEveryEndpointKind) {
   // matched_readers()/matched_writers() through the wire, with partitions.
-  const int domain = 160;
+  const int domain = 20;
   Child child(domain);
   auto p = make(domain, "test");
   auto w = p->create_writer<ft::Body>({"ping"});

@@ -3,8 +3,9 @@
 // transient-local late joiners get the last sample per key, counters count,
 // and a keyed topic keeps (many) more than Fast DDS's default 10 instances.
 //
-// Each test uses its own DDS domain (110 + n; FLOCKTRACK_TEST_DOMAIN_BASE
-// moves the block) so concurrently running suites do not see each other.
+// Each test uses its own DDS domain (67 + n; FLOCKTRACK_TEST_DOMAIN_BASE
+// moves the block) so concurrently running suites do not see each other
+// (the process tests use 40..66, the Cyclone DDS tests 10..29).
 // Everything stays on 127.0.0.1 (the backend's default configuration).
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -20,11 +21,14 @@
 #include <map>
 #include <memory>
 #include <set>
+#include <sys/stat.h>
+#include <filesystem>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include "flocktrack/fastdds/fastdds_participant.hpp"
+#include "flocktrack/transport/domain_ports.hpp"
 #include "flocktrack/transport/participant.hpp"
 #include "flocktrack/transport/serialized_size.hpp"
 
@@ -65,8 +69,22 @@ int child_writer(int domain) {
   return 0;
 }
 
+// --child-prober <domain>: a RunConfig writer sized like a hand-started
+// agent (max participants 130, so it probes 138 participant indices), idle
+// until killed.
+int child_prober(int domain) {
+  ft::ParticipantConfig c;
+  c.domain_id = domain;
+  c.name = "prober";
+  c.max_participants = 130;
+  auto a = ft::create_fastdds_participant(c);
+  auto w = a->create_writer<ft::RunConfig>();
+  std::this_thread::sleep_for(30s);
+  return 0;
+}
+
 int test_domain(int n) {
-  int base = 110;
+  int base = 67;
   if (const char* v = std::getenv("FLOCKTRACK_TEST_DOMAIN_BASE")) base = std::atoi(v);
   return base + n;
 }
@@ -454,12 +472,118 @@ TEST(FastddsParticipant, BadTuningIsRejected) {
   ::unsetenv("FLOCKTRACK_FASTDDS_TUNING");
 }
 
+namespace {
+
+// A fresh folder, removed at the end; lists the files whose name starts with `prefix`.
+class TempDir {
+ public:
+  TempDir() {
+    std::string t = (std::filesystem::temp_directory_path() / "flocktrack-fastdds-test-XXXXXX").string();
+    path_ = ::mkdtemp(t.data());
+  }
+  ~TempDir() { std::filesystem::remove_all(path_); }
+  const std::string& path() const { return path_; }
+  std::vector<std::string> files(const std::string& prefix) const {
+    std::vector<std::string> out;
+    for (const auto& e : std::filesystem::directory_iterator(path_))
+      if (e.path().filename().string().rfind(prefix, 0) == 0) out.push_back(e.path().string());
+    return out;
+  }
+
+ private:
+  std::string path_;
+};
+
+}  // namespace
+
+// Issue 17, item 15: the participant index lock file is not world-writable
+// (whatever the umask) and is gone once the participant is.
+TEST(FastddsParticipant, IndexLockFileIsSafeAndRemoved) {
+  TempDir dir;
+  ::setenv("FLOCKTRACK_FASTDDS_TUNING", ("id_dir=" + dir.path()).c_str(), 1);
+  const mode_t old_umask = ::umask(0);
+  const int d = test_domain(10);
+  {
+    auto a = make(d, "lock-a");
+    auto b = make(d, "lock-b");
+    const auto locks = dir.files("flocktrack-fastdds-d" + std::to_string(d) + "-p");
+    ASSERT_EQ(locks.size(), 2u) << "one lock file per participant";
+    for (const std::string& f : locks) {
+      struct stat st{};
+      ASSERT_EQ(::stat(f.c_str(), &st), 0);
+      EXPECT_EQ(st.st_mode & 0777, 0644u) << f;
+    }
+  }
+  EXPECT_TRUE(dir.files("flocktrack-fastdds-").empty()) << "lock files left after the participants are gone";
+  ::umask(old_umask);
+  ::unsetenv("FLOCKTRACK_FASTDDS_TUNING");
+}
+
+// Issue 17, item 15: the discovery server's XML does not outlive its start
+// (so nothing is left in the temp folder however the run ends).
+TEST(FastddsDiscoveryServer, LeavesNoXmlBehind) {
+  TempDir dir;
+  const char* old_tmp = std::getenv("TMPDIR");
+  const std::string saved = old_tmp ? old_tmp : "";
+  ::setenv("TMPDIR", dir.path().c_str(), 1);
+  const int d = test_domain(11);
+  const pid_t server = ft::fastdds::start_discovery_server("127.0.0.1", ft::domain_ports::discovery_server_port(d));
+  const auto while_running = dir.files("flocktrack-fastdds-server-");
+  ft::fastdds::stop_discovery_server(server);
+  if (old_tmp) ::setenv("TMPDIR", saved.c_str(), 1); else ::unsetenv("TMPDIR");
+  EXPECT_GT(server, 0);
+  EXPECT_TRUE(while_running.empty()) << "XML still there while the server runs: " << while_running[0];
+  EXPECT_TRUE(dir.files("flocktrack-fastdds-server-").empty());
+}
+
+// Issue 17, item 8: ids or sizes whose ports would leave the domain's slice
+// are refused, naming the values.
+TEST(FastddsParticipant, DomainPlanIsEnforced) {
+  ft::ParticipantConfig c;
+  c.domain_id = 83;
+  c.max_participants = 130;
+  try {
+    ft::create_fastdds_participant(c);
+    ADD_FAILURE() << "domain 83 accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("83"), std::string::npos) << e.what();
+  }
+  c.domain_id = test_domain(0);
+  c.max_participants = ft::domain_ports::kMaxParticipants + 1;
+  EXPECT_THROW(ft::create_fastdds_participant(c), std::invalid_argument);
+}
+
+// Issue 17, item 8: a participant that probes the indices of a large run
+// (max participants 130, the agent's default) on domain d - 1 never meets
+// one on domain d. With the spec's domain gain of 250 its probes reached d's
+// first indices and the two matched. The prober is a child process (Fast DDS
+// allows one participant id per process, whatever the domain).
+TEST(FastddsParticipant, AdjacentDomainsNeverMeet) {
+  const int d = test_domain(12);
+  auto here = make(d, "here");
+  auto r = here->create_reader<ft::RunConfig>();
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    const std::string dom = std::to_string(d - 1);
+    ::execl(g_self.c_str(), g_self.c_str(), "--child-prober", dom.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  // Absence cannot be awaited: give discovery as long as a same-domain match
+  // takes on a busy machine (a second here).
+  const bool met = eventually([&] { return r->matched_writers() > 0; }, 5s);
+  ::kill(child, SIGKILL);
+  ::waitpid(child, nullptr, 0);
+  EXPECT_FALSE(met) << "participants on domains " << d - 1 << " and " << d << " matched";
+}
+
 int main(int argc, char** argv) {
   g_self = "/proc/self/exe";
   char buf[4096];
   const ssize_t n = ::readlink("/proc/self/exe", buf, sizeof buf - 1);
   if (n > 0) g_self.assign(buf, static_cast<std::size_t>(n));
   if (argc == 3 && std::string(argv[1]) == "--child-writer") return child_writer(std::atoi(argv[2]));
+  if (argc == 3 && std::string(argv[1]) == "--child-prober") return child_prober(std::atoi(argv[2]));
   ::testing::InitGoogleTest(&argc, argv);
   return RUN_ALL_TESTS();
 }
