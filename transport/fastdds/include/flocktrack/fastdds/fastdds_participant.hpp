@@ -6,9 +6,11 @@
 //     one UDPv4 transport allow-listed to 127.0.0.1, no built-in transports
 //     (no SHM), no multicast locator anywhere. Each participant claims a
 //     unique participant index on this host with a lock file
-//     ($TMPDIR or /tmp/flocktrack-fastdds-d<domain>-p<index>.lock), listens on
-//     the RTPS well-known ports of that index, and announces itself by
-//     unicast to the well-known ports of indices 0..max_participants+7.
+//     (default_lock_dir()/flocktrack-fastdds-d<domain>-p<index>.lock, 0644,
+//     removed when the participant is gone), listens on the ports of that
+//     index in the project's port plan (flocktrack/transport/domain_ports.hpp,
+//     the Cyclone DDS backend's too), and announces itself by unicast to the
+//     ports of indices 0..max_participants+7.
 //   * Container mode: interface_address "" (any) or an address, peers by name
 //     or address ("host" or "host:port"), multicast optional.
 //
@@ -47,8 +49,11 @@ namespace fastdds {
 
 // Starts /usr/bin/fast-discovery-server (fork/exec) with a UDPv4-only
 // transport bound to `address`:`port` (default loopback, no SHM, no
-// multicast). Returns the child's PID (> 0) or throws std::runtime_error.
-// Clients find it through FLOCKTRACK_FASTDDS_DISCOVERY_SERVER=address:port.
+// multicast) and returns once it listens there; its XML profile is removed
+// then, so nothing is left behind however the run ends. Returns the child's
+// PID (> 0) or throws std::runtime_error. Clients find it through
+// FLOCKTRACK_FASTDDS_DISCOVERY_SERVER=address:port. A run's server uses
+// domain_ports::discovery_server_port(domain), inside the domain's own ports.
 pid_t start_discovery_server(const std::string& address = "127.0.0.1", std::uint16_t port = 11811);
 
 // SIGTERM, then SIGKILL after `grace_ms`; reaps the child. Safe on pid <= 0.
