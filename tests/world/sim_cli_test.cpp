@@ -244,6 +244,54 @@ TEST(SimCli, InitialStateFileRun) {
   EXPECT_EQ(lines_of(read_text(dir / "run/metrics.csv")).size(), 41u);
 }
 
+
+TEST(SimCli, InitialStateOfOverflowingSpreadStopsWithStateDiverged) {
+  // Issue 17.1: this ran forever (the neighbour grid's loop).
+  const auto dir = scratch_dir();
+  write_text(dir / "huge.csv", "id,qx,qy,px,py\n0,-1e308,0,0,0\n1,1e308,0,0,0\n");
+  const Result r = run(dir, "sim --scenario " + quoted(scenario_path("sine")) + " --initial " +
+                                quoted(dir / "huge.csv") + " --steps 5 --out " + quoted(dir / "run"));
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_HAS(r.err, "state diverged at step 0: agent 0 position qx = -1e+308 is beyond its bound (bound: |q| <= 1e+09 m)");
+  const std::string summary = read_text(dir / "run/summary.json");
+  EXPECT_HAS(summary, "\"completed\": false");
+  EXPECT_HAS(summary, "\"reason\": \"state diverged at step 0: agent 0");
+  EXPECT_HAS(summary, "\"steps\": 0,");
+  const Record rec = read_record(read_text(dir / "run/record.pb"));
+  EXPECT_FALSE(rec.truncated);
+  ASSERT_EQ(rec.frames.size(), 2u);  // header, end
+  EXPECT_FALSE(rec.frames.back().end().completed());
+}
+
+TEST(SimCli, RunawayStateStopsAtTheLastGoodStep) {
+  // One agent 4e8 m from the target: the tracking feedback −c1_mt·(q − q_mt)
+  // kicks it to −8.8e5 m/s at step 1 (inside the bound) and −1.76e6 m/s at
+  // step 2 (past it). Step 1 is the last good one.
+  const auto dir = scratch_dir();
+  write_text(dir / "runaway.csv", "id,qx,qy,px,py\n0,400000000,10,0,0\n");
+  const Result r = run(dir, "sim --scenario " + quoted(tiny_path()) + " --law nocom --initial " +
+                                quoted(dir / "runaway.csv") + " --snapshot-every 1 --out " + quoted(dir / "run"));
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_HAS(r.err, "state diverged at step 2: agent 0 velocity px = -1756303.8");
+  const std::string summary = read_text(dir / "run/summary.json");
+  EXPECT_HAS(summary, "\"completed\": false");
+  EXPECT_HAS(summary, "\"reason\": \"state diverged at step 2");
+  EXPECT_HAS(summary, "\"steps\": 1,");
+  EXPECT_EQ(lines_of(read_text(dir / "run/metrics.csv")).size(), 2u);  // header, step 1
+  const auto final_state = io::read_state_csv(dir / "run/final_state.csv", 2);  // the state after step 1
+  ASSERT_EQ(final_state.size(), 1u);
+  EXPECT_GT(final_state[0].p.x(), -1e6);
+  const auto snapshots = lines_of(read_text(dir / "run/snapshots.csv"));
+  ASSERT_EQ(snapshots.size(), 3u);  // header, steps 0 and 1
+  EXPECT_EQ(snapshots.back().substr(0, 2), "1,");
+  const Record rec = read_record(read_text(dir / "run/record.pb"));
+  EXPECT_FALSE(rec.truncated);
+  ASSERT_EQ(rec.frames.size(), 3u);  // header, step 1, end
+  EXPECT_EQ(rec.frames[1].step().step(), 1u);
+  EXPECT_FALSE(rec.frames.back().end().completed());
+  EXPECT_EQ(rec.frames.back().end().steps(), 1u);
+}
+
 }  // namespace
 }  // namespace flocktrack::world
 

@@ -5,6 +5,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdio>
+#include <tuple>
+
 #include "flocktrack/common/initial_state.hpp"
 #include "flocktrack/io/scenario.hpp"
 #include "test_files.hpp"
@@ -129,6 +133,79 @@ TEST(Simulation, RejectsBadInput) {
   EXPECT_THROW(Simulation(s, Law::MultiCom, agents), std::invalid_argument);
   io::Scenario no_target = io::parse_scenario(s.text, source_dir(), io::TargetLoading::Skip);
   EXPECT_THROW(Simulation(no_target, Law::MultiCom, initial_of(s)), std::invalid_argument);
+}
+
+
+TEST(Simulation, InitialStateOutOfBoundsIsStateDiverged) {
+  // Issue 17.1: --initial with qx = ±1e308 hung the neighbour search.
+  const io::Scenario s = tiny();
+  for (const auto& [q, p, message] :
+       {std::tuple{Vec(-1e308, 0, 0), Vec::Zero().eval(), "agent 1 position qx = -1e+308 is beyond its bound"},
+        std::tuple{Vec(0, 2e9, 0), Vec::Zero().eval(), "agent 1 position qy = 2000000000 is beyond its bound"},
+        std::tuple{Vec::Zero().eval(), Vec(0, 0, NAN), "agent 1 velocity pz = nan is not finite"},
+        std::tuple{Vec::Zero().eval(), Vec(-1e7, 0, 0), "agent 1 velocity px = -10000000 is beyond its bound"}}) {
+    auto agents = initial_of(s);
+    agents[1].q = q;
+    agents[1].p = p;
+    try {
+      Simulation sim(s, Law::MultiCom, agents);
+      ADD_FAILURE() << "no StateDiverged for " << message;
+    } catch (const StateDiverged& e) {
+      EXPECT_EQ(e.agent_id, 1);
+      EXPECT_EQ(e.step, 0);
+      EXPECT_HAS(e.what(), message);
+      EXPECT_HAS(e.what(), "state diverged at step 0");
+      EXPECT_HAS(e.what(), "(bound: |");
+    }
+  }
+}
+
+TEST(Simulation, AdvanceToAnAbsurdStateThrowsAndKeepsTheLastGoodState) {
+  // Issue 17.4: a control of 1e300 was integrated as if it were a force.
+  const io::Scenario s = tiny();
+  Simulation sim(s, Law::NoCom, initial_of(s));
+  sim.step();
+  const std::vector<AgentState> good(sim.agents().begin(), sim.agents().end());
+  for (double bad : {1e300, -1e300, static_cast<double>(NAN), static_cast<double>(INFINITY)}) {
+    std::vector<Vec> u(sim.agents().size(), Vec::Zero());
+    u[5] = Vec(0, bad, 0);
+    try {
+      sim.advance(u);
+      ADD_FAILURE() << "no StateDiverged for u = " << bad;
+    } catch (const StateDiverged& e) {
+      EXPECT_EQ(e.agent_id, sim.agents()[5].id);
+      EXPECT_EQ(e.step, 2);
+      EXPECT_HAS(e.what(), "state diverged at step 2: agent 5 velocity py");
+    }
+    EXPECT_EQ(sim.step_index(), 1);
+    for (std::size_t i = 0; i < good.size(); ++i) {
+      EXPECT_EQ(sim.agents()[i].q, good[i].q);
+      EXPECT_EQ(sim.agents()[i].p, good[i].p);
+    }
+  }
+  sim.step();  // still usable
+  EXPECT_EQ(sim.step_index(), 2);
+}
+
+TEST(Simulation, BoundsAreFarAboveThePapersRuns) {
+  // Every law on both reference trajectories stays 1000x inside the bounds.
+  for (const char* name : {"sine", "circle"}) {
+    const io::Scenario s = io::load_scenario_file(scenario_path(name));
+    for (Law law : {Law::NoCom, Law::SingleCom, Law::MultiCom}) {
+      Simulation sim(s, law, initial_of(s));
+      double q_max = 0, p_max = 0;
+      for (int k = 0; k < s.steps; ++k) {
+        sim.step();
+        for (const AgentState& a : sim.agents()) {
+          q_max = std::max(q_max, a.q.cwiseAbs().maxCoeff());
+          p_max = std::max(p_max, a.p.cwiseAbs().maxCoeff());
+        }
+      }
+      EXPECT_LT(q_max, StateDiverged::kMaxPosition / 1000) << name << " " << law_name(law);
+      EXPECT_LT(p_max, StateDiverged::kMaxVelocity / 1000) << name << " " << law_name(law);
+      std::printf("%s %s: max |q| %.1f m, max |p| %.1f m/s\n", name, std::string(law_name(law)).c_str(), q_max, p_max);
+    }
+  }
 }
 
 }  // namespace

@@ -1,6 +1,8 @@
 // `flocktrack sim`: the in-process reference engine.
 #include <chrono>
 #include <iostream>
+#include <optional>
+#include <span>
 
 #include "commands.hpp"
 #include "flocktrack/common/initial_state.hpp"
@@ -82,24 +84,44 @@ int sim_command(int argc, const char* const* argv) {
 
   try {
     const auto start = std::chrono::steady_clock::now();
-    world::Simulation sim(setup.scenario, setup.law, setup.initial);
+    const auto wall = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
     io::RecorderOptions options;
     options.source = "sim";
     options.snapshot_every = setup.snapshot_every;
     io::RunRecorder recorder(setup.out, setup.scenario, setup.law, options);
-    recorder.record_initial(sim.agents(), sim.metrics());
+    // A diverged state ends the run: every file stays whole up to the last
+    // good step, and summary.json says why (completed: false).
+    const auto diverged = [&](std::span<const AgentState> last_good, const world::StateDiverged& e) {
+      recorder.finish(last_good, false, e.what(), wall());
+      std::cerr << "flocktrack sim: " << e.what() << " -> " << setup.out.string() << "\n";
+      return 1;
+    };
+
+    std::optional<world::Simulation> sim;
+    try {
+      sim.emplace(setup.scenario, setup.law, setup.initial);
+    } catch (const world::StateDiverged& e) {
+      return diverged(setup.initial, e);
+    }
+    recorder.record_initial(sim->agents(), sim->metrics());
 
     Progress progress(setup.scenario.steps);
     for (int k = 1; k <= setup.scenario.steps; ++k) {
-      sim.step();
-      recorder.record_step(k, sim.time(), sim.metrics(), setup.scenario.target->position(sim.time()), sim.agents());
+      try {
+        sim->step();
+      } catch (const world::StateDiverged& e) {
+        progress.finish();
+        return diverged(sim->agents(), e);  // advance() left the state at step k - 1
+      }
+      recorder.record_step(k, sim->time(), sim->metrics(), setup.scenario.target->position(sim->time()),
+                           sim->agents());
       progress.update(k);
     }
     progress.finish();
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    recorder.finish(sim.agents(), true, "", wall);
+    const double wall_s = wall();
+    recorder.finish(sim->agents(), true, "", wall_s);
     std::cout << "flocktrack sim: " << setup.scenario.steps << " steps of " << setup.scenario.agents << " agents ("
-              << law_name(setup.law) << ") in " << wall << " s -> " << setup.out.string() << "\n";
+              << law_name(setup.law) << ") in " << wall_s << " s -> " << setup.out.string() << "\n";
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "flocktrack sim: " << e.what() << "\n";

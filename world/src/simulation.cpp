@@ -1,9 +1,36 @@
 #include "flocktrack/world/simulation.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <stdexcept>
+#include <string>
 
 namespace flocktrack::world {
+
+namespace {
+
+struct Bound {
+  const char* quantity;  // "position" or "velocity"
+  char symbol;           // q or p
+  double limit;
+  const char* unit;
+};
+
+// The message of the first component of `v` out of `bound`, or "".
+std::string out_of_bound(const Vec& v, const Bound& bound, int id, int step) {
+  for (int d = 0; d < 3; ++d) {  // a 2-D state has z = 0
+    if (std::isfinite(v[d]) && std::abs(v[d]) <= bound.limit) continue;
+    char text[256];
+    std::snprintf(text, sizeof text, "state diverged at step %d: agent %d %s %c%c = %.17g is %s (bound: |%c| <= %g %s)",
+                  step, id, bound.quantity, bound.symbol, "xyz"[d], v[d],
+                  std::isfinite(v[d]) ? "beyond its bound" : "not finite", bound.symbol, bound.limit, bound.unit);
+    return text;
+  }
+  return "";
+}
+
+}  // namespace
 
 Simulation::Simulation(const io::Scenario& scenario, Law law, std::vector<AgentState> initial)
     : scenario_(scenario), model_(scenario.model(law)), agents_(std::move(initial)) {
@@ -11,6 +38,7 @@ Simulation::Simulation(const io::Scenario& scenario, Law law, std::vector<AgentS
   for (std::size_t i = 0; i < agents_.size(); ++i)
     if (i > 0 && agents_[i].id <= agents_[i - 1].id)
       throw std::invalid_argument("Simulation: agents must be in ascending id order");
+  check_bounds(agents_, 0);
   refresh_neighbours();
 }
 
@@ -25,7 +53,10 @@ void Simulation::advance(std::span<const Vec> u) {
   if (u.size() != agents_.size())
     throw std::invalid_argument("advance: " + std::to_string(u.size()) + " controls for " +
                                 std::to_string(agents_.size()) + " agents");
-  for (std::size_t i = 0; i < agents_.size(); ++i) integrate(agents_[i], u[i], scenario_.dt);
+  next_.assign(agents_.begin(), agents_.end());
+  for (std::size_t i = 0; i < next_.size(); ++i) integrate(next_[i], u[i], scenario_.dt);
+  check_bounds(next_, step_ + 1);
+  agents_.swap(next_);
   ++step_;
   refresh_neighbours();
 }
@@ -39,6 +70,17 @@ void Simulation::remove_agent(int id) {
 
 FlockMetrics Simulation::metrics() const {
   return measure_flock(agents_, neighbours_, model_.obstacles, scenario_.target->position(time()));
+}
+
+void Simulation::check_bounds(std::span<const AgentState> state, int step) {
+  static constexpr Bound kPosition{"position", 'q', StateDiverged::kMaxPosition, "m"};
+  static constexpr Bound kVelocity{"velocity", 'p', StateDiverged::kMaxVelocity, "m/s"};
+  for (const AgentState& a : state) {
+    // velocity first: a runaway velocity is the cause of a runaway position
+    std::string message = out_of_bound(a.p, kVelocity, a.id, step);
+    if (message.empty()) message = out_of_bound(a.q, kPosition, a.id, step);
+    if (!message.empty()) throw StateDiverged(a.id, step, message);
+  }
 }
 
 void Simulation::refresh_neighbours() { grid_.find(agents_, model_.params.r, model_.dimensions, neighbours_); }

@@ -4,6 +4,8 @@
 #pragma once
 
 #include <span>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "flocktrack/common/flock.hpp"
@@ -12,9 +14,30 @@
 
 namespace flocktrack::world {
 
+// The flock's state left every plausible range: a position or velocity
+// component that is not finite or beyond its bound. Thrown by the Simulation
+// constructor (initial state) and by advance() (which then leaves the state
+// at the last good step).
+//
+// Bounds: |q| <= 1e9 m and |p| <= 1e6 m/s per component. The paper's runs stay
+// within |q| < 1e3 m and |p| < 1e2 m/s, so a state past them has diverged (or
+// was never a flock). They also keep every squared distance (1e18) and the
+// neighbour grid's arithmetic far from overflow.
+class StateDiverged : public std::runtime_error {
+ public:
+  static constexpr double kMaxPosition = 1e9;  // m
+  static constexpr double kMaxVelocity = 1e6;  // m/s
+
+  StateDiverged(int agent_id, int step, const std::string& what)
+      : std::runtime_error(what), agent_id(agent_id), step(step) {}
+  int agent_id;
+  int step;  // the step whose state it is (0: the initial state)
+};
+
 class Simulation {
  public:
   // `initial` in ascending id order. The scenario must have a target.
+  // Throws StateDiverged if `initial` is out of bounds.
   Simulation(const io::Scenario& scenario, Law law, std::vector<AgentState> initial);
 
   int step_index() const { return step_; }  // steps taken so far
@@ -29,7 +52,8 @@ class Simulation {
   // Computes every control with the flocking law, then advance().
   void step();
   // Integrates one step with the given controls (u[i] for agents()[i]) and
-  // refreshes the neighbour lists.
+  // refreshes the neighbour lists. Throws StateDiverged, the state unchanged,
+  // if the new state is out of bounds.
   void advance(std::span<const Vec> u);
   // Removes an agent (a dropped process) from the flock.
   void remove_agent(int id);
@@ -38,6 +62,8 @@ class Simulation {
 
  private:
   void refresh_neighbours();
+  // Throws StateDiverged naming the first agent of `state` out of bounds.
+  static void check_bounds(std::span<const AgentState> state, int step);
 
   const io::Scenario& scenario_;
   FlockModel model_;
@@ -46,6 +72,7 @@ class Simulation {
   NeighbourLists neighbours_;
   std::vector<Vec> u_;
   std::vector<AgentState> scratch_;
+  std::vector<AgentState> next_;  // advance() integrates here, then swaps
   int step_ = 0;
 };
 
