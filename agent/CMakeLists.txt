@@ -2,6 +2,7 @@
 add_library(flocktrack_agent
   src/cells.cpp
   src/state_exchange.cpp
+  src/neighbour_inbox.cpp
   src/agent_node.cpp
 )
 add_library(flocktrack::agent ALIAS flocktrack_agent)

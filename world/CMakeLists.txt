@@ -3,6 +3,8 @@
 add_library(flocktrack_world
   src/simulation.cpp
   src/load_accounting.cpp
+  src/control_check.cpp
+  src/agent_liveness.cpp
   src/world_node.cpp
 )
 add_library(flocktrack::world ALIAS flocktrack_world)

@@ -4,12 +4,13 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <cmath>
-#include <map>
+#include <optional>
 #include <random>
 #include <set>
 
+#include "flocktrack/agent/neighbour_inbox.hpp"
 #include "flocktrack/agent/state_exchange.hpp"
+#include "flocktrack/common/backoff.hpp"
 #include "flocktrack/common/control_law.hpp"
 #include "flocktrack/common/flocking.hpp"
 #include "flocktrack/io/scenario.hpp"
@@ -19,6 +20,7 @@ namespace flocktrack::agent {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+using std::chrono::milliseconds;
 using transport::Body;
 using transport::Control;
 using transport::NeighborState;
@@ -27,19 +29,6 @@ using transport::RunStatus;
 
 Vec to_vec(const transport::Vec3& v) { return Vec(v[0], v[1], v[2]); }
 transport::Vec3 to_vec3(const Vec& v) { return {v.x(), v.y(), v.z()}; }
-
-// Anything a sane flock cannot produce: far beyond any scenario's extent or speed.
-constexpr double kAbsurd = 1e9;
-
-bool plausible(const transport::Vec3& v) {
-  return std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x) && std::abs(x) < kAbsurd; });
-}
-
-class RunFailed : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
-class RunEnded {};  // the world said Done/Aborted, or we were asked to stop
 
 std::uint64_t random_token() {
   std::random_device rd;
@@ -52,196 +41,328 @@ std::string host_name() {
   return buf;
 }
 
+// How a wait ended. Ended: the world finished the run or we were asked to
+// stop (exit 0). Failed: `Session::failure_` says why (exit 1).
+enum class Wait { Ready, Ended, Failed };
+
+class Session {
+ public:
+  Session(transport::Participant& p, const AgentOptions& options, const std::atomic<bool>& stop)
+      : p_(p), options_(options), stop_(stop), repeat_(options.repeat_first, options.repeat_cap) {}
+
+  int run() {
+    Wait w = receive_config();
+    if (w == Wait::Ready) w = join();
+    for (std::uint32_t k = 0; w == Wait::Ready; ++k) {
+      w = await_body(k);
+      if (w != Wait::Ready) break;
+      publish_state();
+      w = gather();
+      if (w == Wait::Ready) send_control();
+    }
+    if (w == Wait::Failed) {
+      spdlog::error("agent {}{}: {}", getpid(), id_ >= 0 ? " (id " + std::to_string(id_) + ")" : "", failure_);
+      return 1;
+    }
+    if (stop_.load()) spdlog::info("agent {}: stopping on request", getpid());
+    return 0;
+  }
+
+ private:
+  // ---- phases -----------------------------------------------------------------
+
+  Wait receive_config() {
+    config_reader_ = p_.create_reader<transport::RunConfig>();
+    status_reader_ = p_.create_reader<RunStatus>();
+    assignment_reader_ = p_.create_reader<transport::Assignment>();
+    join_writer_ = p_.create_writer<transport::JoinRequest>();
+    control_writer_ = p_.create_writer<Control>();
+    std::vector<transport::RunConfig> configs;
+    const Wait w = wait_until([&] { return config_reader_->take(configs) > 0 || !configs.empty(); },
+                              Clock::now() + options_.join_timeout, "the world's run configuration");
+    if (w != Wait::Ready) return w;
+    for (const auto& c : configs)
+      if (c.run_id != configs.front().run_id)
+        return fail("two worlds on this domain (run ids " + std::to_string(configs.front().run_id) + " and " +
+                    std::to_string(c.run_id) + "): use a domain of your own");
+    config_ = configs.front();
+    try {
+      scenario_ = io::parse_scenario(config_.scenario_text, ".", io::TargetLoading::Skip);
+    } catch (const std::exception& e) {
+      return fail(std::string("the world sent a scenario that does not parse: ") + e.what());
+    }
+    const auto law = parse_law(config_.law);
+    if (!law) return fail("the world sent an unknown law '" + config_.law + "'");
+    law_ = *law;
+    model_ = scenario_.model(law_);
+    return Wait::Ready;
+  }
+
+  Wait join() {
+    token_ = random_token();
+    join_writer_->write({token_, static_cast<std::int32_t>(getpid()), host_name()});
+    const Wait w = wait_until([&] { return id_ >= 0; }, Clock::now() + options_.join_timeout, "an id from the world");
+    if (w != Wait::Ready) return w;
+    spdlog::info("agent {}: joined as id {} ({} law, {} agents)", getpid(), id_, config_.law, config_.agents);
+    // My body alone: a subtopic per agent, so discovery never shows me the others' body writers.
+    body_reader_ = p_.create_reader<Body>({}, "a" + std::to_string(id_));
+    CellScheme cells = options_.cells;
+    cells.dimensions = scenario_.dimensions;
+    everyone_ = law_ == Law::SingleCom;  // Single-CoM hears all agents, on purpose
+    exchange_.emplace(p_, scenario_.params.r, cells, everyone_);
+    inbox_.emplace(id_);
+    last_load_ = p_.counters().snapshot();
+    return Wait::Ready;
+  }
+
+  Wait await_body(std::uint32_t k) {
+    k_ = k;
+    have_body_ = false;
+    inbox_->set_step(k);
+    const Wait w = wait_until([&] { return have_body_; }, Clock::time_point::max(), "the body of step " + std::to_string(k));
+    if (w != Wait::Ready) return w;
+    const auto now = Clock::now();
+    if (k > 0) step_time_ = step_time_ == Clock::duration::zero() ? now - body_at_ : (3 * step_time_ + (now - body_at_)) / 4;
+    body_at_ = now;
+    control_sent_ = false;
+    return Wait::Ready;
+  }
+
+  void publish_state() {
+    self_ = {id_, to_vec(body_.q), to_vec(body_.p)};
+    // Cells in the target's frame: distances are translation-invariant, and
+    // the flock moves little relative to the target it surrounds, so agents
+    // change cells (and so DDS endpoints) far less often than in absolute
+    // coordinates. Every agent of step k uses the same target position.
+    exchange_->follow(self_.q - to_vec(body_.target_q));
+    state_ = {id_, k_, body_.q, body_.p};
+    exchange_->publish(state_);
+    published_ = true;
+    restart_repeats();
+  }
+
+  Wait gather() {
+    const Wait w = wait_until([&] { return complete(); }, Clock::time_point::max(), "neighbour states");
+    if (w == Wait::Ready) collect(neighbours_, everyone_states_);
+    return w;
+  }
+
+  void send_control() {
+    const TargetState target{to_vec(body_.target_q), to_vec(body_.target_p)};
+    CentreOfMass com;
+    if (everyone_) {
+      everyone_states_.push_back(self_);
+      std::sort(everyone_states_.begin(), everyone_states_.end(),
+                [](const AgentState& a, const AgentState& b) { return a.id < b.id; });
+      com = flock_centre_of_mass(everyone_states_);
+    }
+    const ControlInput in{self_, neighbours_, model_.obstacles, target, everyone_ ? &com : nullptr};
+    const Vec u = control(law_, in, model_.params, model_.gains);
+
+    const auto now_load = p_.counters().snapshot();
+    const auto delta = now_load - last_load_;
+    last_load_ = now_load;
+    control_ = {};
+    control_.id = id_;
+    control_.step = k_;
+    control_.u = to_vec3(u);
+    control_.neighbour_count = static_cast<std::int32_t>(neighbours_.size());
+    control_.neighbour_checksum = neighbour_checksum(neighbours_);
+    control_.load.state_rx_samples = rx_states_;
+    control_.load.state_rx_in_range = static_cast<std::uint32_t>(neighbours_.size());
+    control_.load.rx_bytes = delta.total().bytes_received;
+    control_.load.tx_samples = static_cast<std::uint32_t>(delta.total().samples_sent);
+    control_.load.tx_bytes = delta.total().bytes_sent;
+    control_.load.discovery_events = static_cast<std::uint32_t>(delta.discovery_events + delta.partition_changes);
+    control_.load.rejected_samples = rejected_;
+    rx_states_ = 0;
+    rejected_ = 0;
+    control_writer_->write(control_);
+    control_sent_ = true;
+    restart_repeats();
+  }
+
+  // ---- the barrier ------------------------------------------------------------
+
+  // Step-k neighbours within r (ascending id) and, for Single-CoM, everyone.
+  void collect(std::vector<AgentState>& in_range, std::vector<AgentState>& all) const {
+    in_range.clear();
+    all.clear();
+    for (const auto& [sender, s] : inbox_->current()) {
+      const AgentState a{sender, to_vec(s.q), to_vec(s.p)};
+      all.push_back(a);
+      if (within_range(self_.q, a.q, model_.params.r)) in_range.push_back(a);
+    }
+  }
+
+  bool complete() {
+    collect(neighbours_, everyone_states_);
+    if (static_cast<int>(neighbours_.size()) < body_.expected_neighbours) return false;
+    return !everyone_ || static_cast<int>(everyone_states_.size()) >= body_.alive - 1;
+  }
+
+  // ---- receiving ----------------------------------------------------------------
+
+  // Takes whatever arrived on every topic; returns Ended/Failed when the run
+  // is over for us.
+  Wait take_all() {
+    statuses_.clear();
+    status_reader_->take(statuses_);
+    for (const RunStatus& s : statuses_) {
+      if (config_.run_id == 0) continue;  // not joined to a run yet (the world heartbeats anyway)
+      if (s.run_id != config_.run_id) {
+        if (foreign_runs_.insert(s.run_id).second)
+          spdlog::warn("agent {}: ignored a run status of another run (id {})", getpid(), s.run_id);
+        continue;
+      }
+      world_seen_ = Clock::now();
+      if (s.phase != RunPhase::Running) ended_ = true;
+    }
+    if (ended_ || stop_.load()) return Wait::Ended;
+
+    assignments_.clear();
+    assignment_reader_->take(assignments_);
+    for (const auto& a : assignments_) {
+      if (a.token != token_) continue;
+      if (id_ >= 0 && a.id != id_)
+        return fail("the world dropped this agent at step " + std::to_string(k_) +
+                    " (it was silent past the deadline); exiting");
+      id_ = a.id;
+    }
+
+    if (body_reader_) {
+      bodies_.clear();
+      body_reader_->take(bodies_);
+      for (const Body& b : bodies_) {
+        if (b.id != id_ || b.step != k_) continue;  // repeats of older steps
+        if (!plausible(b.q) || !plausible(b.p)) return fail("the world sent an implausible body");
+        world_seen_ = Clock::now();
+        // A second Body(k) is a repeat, or a revision after a neighbour was dropped.
+        body_ = b;
+        have_body_ = true;
+      }
+    }
+    if (exchange_) take_states();
+    return Wait::Ready;
+  }
+
+  void take_states() {
+    incoming_.clear();
+    exchange_->take(incoming_);
+    for (const NeighborState& s : incoming_) {
+      if (s.id == id_) continue;  // our own sample, delivered inside this process: no traffic
+      ++rx_states_;
+      const Offer verdict = inbox_->offer(s);
+      if (verdict == Offer::Kept || verdict == Offer::Repeat) continue;
+      ++rejected_;
+      if (reported_bad_.insert(s.id).second)
+        spdlog::warn("agent {}: rejected a state from sender id {} for step {} at step {} ({})", id_, s.id, s.step, k_,
+                     verdict == Offer::Implausible ? "NaN, inf or absurd values"
+                     : verdict == Offer::OutOfStep ? "not the current or next step"
+                                                   : "conflicts with the state already received");
+    }
+  }
+
+  // ---- repeats ------------------------------------------------------------------
+
+  void restart_repeats() {
+    const auto first = std::max<Clock::duration>(options_.repeat_first, 3 * step_time_);
+    repeat_ = Backoff(std::chrono::duration_cast<Backoff::Duration>(first), options_.repeat_cap);
+    repeat_.restart(Clock::now());
+  }
+
+  // Until the next body arrives, step k is open: our neighbours may still
+  // need our state, and the world our control.
+  void repeat_if_due() {
+    if (!published_) return;
+    const auto now = Clock::now();
+    if (!repeat_.due(now)) return;
+    exchange_->publish(state_);
+    if (control_sent_) control_writer_->write(control_);
+    repeat_.sent(now);
+  }
+
+  // ---- waiting ------------------------------------------------------------------
+
+  template <class Ready>
+  Wait wait_until(Ready ready, Clock::time_point deadline, const std::string& what) {
+    for (;;) {
+      if (const Wait w = take_all(); w != Wait::Ready) return w;
+      if (ready()) return Wait::Ready;
+      repeat_if_due();
+      const auto now = Clock::now();
+      if (now >= deadline)
+        return fail("timed out after " + std::to_string(options_.join_timeout.count()) + " ms waiting for " + what);
+      if (id_ >= 0 && now - world_seen_ > options_.world_timeout)
+        return fail("no sign of the world for " + std::to_string(options_.world_timeout.count()) +
+                    " ms while waiting for " + what + ": it is gone");
+      auto wake = std::min(deadline, now + milliseconds(100));
+      if (published_) wake = std::min(wake, repeat_.next_due());
+      p_.wait_for_data(std::max(milliseconds(1), std::chrono::ceil<milliseconds>(wake - now)));
+    }
+  }
+
+  Wait fail(std::string why) {
+    failure_ = std::move(why);
+    return Wait::Failed;
+  }
+
+  transport::Participant& p_;
+  const AgentOptions& options_;
+  const std::atomic<bool>& stop_;
+
+  std::unique_ptr<transport::Reader<transport::RunConfig>> config_reader_;
+  std::unique_ptr<transport::Reader<RunStatus>> status_reader_;
+  std::unique_ptr<transport::Reader<transport::Assignment>> assignment_reader_;
+  std::unique_ptr<transport::Writer<transport::JoinRequest>> join_writer_;
+  std::unique_ptr<transport::Writer<Control>> control_writer_;
+  std::unique_ptr<transport::Reader<Body>> body_reader_;
+  std::optional<StateExchange> exchange_;
+  std::optional<NeighbourInbox> inbox_;
+
+  transport::RunConfig config_;
+  io::Scenario scenario_;
+  Law law_ = Law::MultiCom;
+  FlockModel model_;
+  bool everyone_ = false;
+  std::uint64_t token_ = 0;
+  std::int32_t id_ = -1;
+  std::uint32_t k_ = 0;
+
+  Body body_;
+  bool have_body_ = false;
+  AgentState self_;
+  NeighborState state_;
+  Control control_;
+  bool control_sent_ = false;
+  bool published_ = false;  // a state was published: repeats may be due
+  std::vector<AgentState> neighbours_, everyone_states_;
+
+  bool ended_ = false;
+  Clock::time_point world_seen_ = Clock::now();
+  Clock::time_point body_at_{};
+  Clock::duration step_time_{0};
+  Backoff repeat_;
+  std::string failure_;
+
+  std::vector<RunStatus> statuses_;
+  std::vector<transport::Assignment> assignments_;
+  std::vector<Body> bodies_;
+  std::vector<NeighborState> incoming_;
+  std::set<std::uint64_t> foreign_runs_;
+  std::set<int> reported_bad_;
+  std::uint32_t rx_states_ = 0, rejected_ = 0;
+  transport::CountersSnapshot last_load_;
+};
+
 }  // namespace
 
 AgentNode::AgentNode(transport::Participant& participant, AgentOptions options)
     : participant_(participant), options_(options) {}
 
 int AgentNode::run(const std::atomic<bool>& stop) {
-  auto& p = participant_;
-  auto config_reader = p.create_reader<transport::RunConfig>();
-  auto status_reader = p.create_reader<RunStatus>();
-  auto assignment_reader = p.create_reader<transport::Assignment>();
-  auto join_writer = p.create_writer<transport::JoinRequest>();
-  auto control_writer = p.create_writer<Control>();
-
-  std::vector<RunStatus> statuses;
-  bool ended = false;
-  auto check_status = [&] {
-    statuses.clear();
-    status_reader->take(statuses);
-    for (const RunStatus& s : statuses)
-      if (s.phase != RunPhase::Running) ended = true;
-    if (ended || stop.load()) throw RunEnded{};
-  };
-  // Waits until `ready()` holds, taking data as it comes; throws RunFailed
-  // naming `what` after `timeout`.
-  auto wait_until = [&](auto ready, std::chrono::milliseconds timeout, const std::string& what) {
-    const auto deadline = Clock::now() + timeout;
-    while (!ready()) {
-      check_status();
-      const auto now = Clock::now();
-      if (now >= deadline) throw RunFailed("timed out after " + std::to_string(timeout.count()) + " ms waiting for " + what);
-      p.wait_for_data(std::min<std::chrono::milliseconds>(
-          std::chrono::duration_cast<std::chrono::milliseconds>(deadline - now), std::chrono::milliseconds(100)));
-    }
-  };
-
   try {
-    // 1. The run's configuration, then an id.
-    std::vector<transport::RunConfig> configs;
-    wait_until([&] { return config_reader->take(configs) > 0 || !configs.empty(); }, options_.join_timeout,
-               "the world's run configuration");
-    const transport::RunConfig config = configs.back();
-    const io::Scenario scenario = io::parse_scenario(config.scenario_text, ".", io::TargetLoading::Skip);
-    const auto law = parse_law(config.law);
-    if (!law) throw RunFailed("world sent an unknown law '" + config.law + "'");
-    const FlockModel model = scenario.model(*law);
-
-    const std::uint64_t token = random_token();
-    join_writer->write({token, static_cast<std::int32_t>(getpid()), host_name()});
-    std::vector<transport::Assignment> assignments;
-    int id = -1;
-    wait_until(
-        [&] {
-          assignments.clear();
-          assignment_reader->take(assignments);
-          for (const auto& a : assignments)
-            if (a.token == token) id = a.id;
-          return id >= 0;
-        },
-        options_.join_timeout, "an id from the world");
-    spdlog::info("agent {}: joined as id {} ({} law, {} agents)", getpid(), id, config.law, config.agents);
-
-    // My body alone: a subtopic per agent, so discovery never shows me the others' body writers.
-    auto body_reader = p.create_reader<Body>({}, "a" + std::to_string(id));
-    CellScheme cells = options_.cells;
-    cells.dimensions = scenario.dimensions;
-    const bool everyone = *law == Law::SingleCom;  // Single-CoM hears all agents, on purpose
-    StateExchange exchange(p, scenario.params.r, cells, everyone);
-
-    std::map<int, NeighborState> latest;  // newest plausible state per sender id
-    std::set<int> reported_bad;
-    std::uint32_t rejected = 0;
-    std::vector<NeighborState> incoming;
-    std::uint32_t rx_states = 0;
-    auto take_states = [&] {
-      incoming.clear();
-      exchange.take(incoming);
-      for (const NeighborState& s : incoming) {
-        if (s.id == id) continue;  // our own sample, delivered inside this process: no traffic
-        ++rx_states;
-        if (s.id < 0 || !plausible(s.q) || !plausible(s.p)) {
-          ++rejected;
-          if (reported_bad.insert(s.id).second)
-            spdlog::warn("agent {}: rejected a state from sender id {} (NaN, inf or absurd values)", id, s.id);
-          continue;
-        }
-        auto& slot = latest[s.id];
-        if (slot.id < 0 || s.step >= slot.step) slot = s;
-      }
-    };
-
-    std::vector<Body> bodies;
-    Body body;
-    auto last_load = p.counters().snapshot();
-    std::vector<AgentState> neighbours, everyone_states;
-
-    for (std::uint32_t k = 0;; ++k) {
-      // 2. My own state for step k, from the world.
-      wait_until(
-          [&] {
-            bodies.clear();
-            body_reader->take(bodies);
-            for (const Body& b : bodies)
-              if (b.step == k) body = b;
-            take_states();
-            return body.step == k && body.id == id;
-          },
-          options_.body_timeout, "the body of step " + std::to_string(k));
-      if (!plausible(body.q) || !plausible(body.p)) throw RunFailed("world sent an implausible body");
-      const AgentState self{id, to_vec(body.q), to_vec(body.p)};
-
-      // 3. Publish my state where my neighbours listen.
-      exchange.follow(self.q);
-      exchange.publish({id, k, body.q, body.p});
-
-      // 4. Wait for every in-range neighbour's step-k state (Single-CoM: everyone's).
-      auto gather = [&] {
-        neighbours.clear();
-        everyone_states.clear();
-        for (const auto& [sender, s] : latest) {
-          if (s.step != k) continue;
-          const AgentState a{sender, to_vec(s.q), to_vec(s.p)};
-          everyone_states.push_back(a);
-          if (within_range(self.q, a.q, model.params.r)) neighbours.push_back(a);
-        }
-      };
-      auto complete = [&] {
-        take_states();
-        gather();
-        if (static_cast<int>(neighbours.size()) < body.expected_neighbours) return false;
-        return !everyone || static_cast<int>(everyone_states.size()) >= body.alive - 1;
-      };
-      try {
-        // Step 0 also waits for discovery of every neighbour: as long as joining may take.
-        if (k == 0) {
-          wait_until(complete, options_.join_timeout, "neighbour states");
-        } else {
-          // A match that is this late has lost an announcement somewhere:
-          // renewed readers are announced afresh and get every writer's
-          // current state again (transient-local).
-          const auto renew_after = options_.neighbour_timeout / 2;
-          try {
-            wait_until(complete, renew_after, "neighbour states");
-          } catch (const RunFailed&) {
-            spdlog::info("agent {}: step {}: {} of {} neighbour states after {} ms; renewing the state readers", id,
-                         k, neighbours.size(), body.expected_neighbours, renew_after.count());
-            exchange.renew();
-            wait_until(complete, options_.neighbour_timeout - renew_after, "neighbour states");
-          }
-        }
-      } catch (const RunFailed&) {
-        spdlog::warn("agent {}: step {}: {} of {} neighbour states arrived in time; computing with those", id, k,
-                     neighbours.size(), body.expected_neighbours);
-        gather();
-      }
-
-      // 5. u_i with the core library, neighbours in ascending id order (std::map order).
-      const TargetState target{to_vec(body.target_q), to_vec(body.target_p)};
-      CentreOfMass com;
-      if (everyone) {
-        everyone_states.push_back(self);
-        std::sort(everyone_states.begin(), everyone_states.end(),
-                  [](const AgentState& a, const AgentState& b) { return a.id < b.id; });
-        com = flock_centre_of_mass(everyone_states);
-      }
-      const ControlInput in{self, neighbours, model.obstacles, target, everyone ? &com : nullptr};
-      const Vec u = control(*law, in, model.params, model.gains);
-
-      const auto now_load = p.counters().snapshot();
-      const auto delta = now_load - last_load;
-      last_load = now_load;
-      Control c;
-      c.id = id;
-      c.step = k;
-      c.u = to_vec3(u);
-      c.neighbour_count = static_cast<std::int32_t>(neighbours.size());
-      c.neighbour_checksum = neighbour_checksum(neighbours);
-      c.load.state_rx_samples = rx_states;
-      c.load.state_rx_in_range = static_cast<std::uint32_t>(neighbours.size());
-      c.load.rx_bytes = delta.total().bytes_received;
-      c.load.tx_samples = static_cast<std::uint32_t>(delta.total().samples_sent);
-      c.load.tx_bytes = delta.total().bytes_sent;
-      c.load.discovery_events = static_cast<std::uint32_t>(delta.discovery_events + delta.partition_changes);
-      c.load.rejected_samples = rejected;
-      rx_states = 0;
-      rejected = 0;
-      control_writer->write(c);
-    }
-  } catch (const RunEnded&) {
-    if (stop.load()) spdlog::info("agent {}: stopping on request", getpid());
-    return 0;
+    return Session(participant_, options_, stop).run();
   } catch (const std::exception& e) {
     spdlog::error("agent {}: {}", getpid(), e.what());
     return 1;

@@ -22,7 +22,7 @@ int main(int argc, char** argv) {
       .option("domain", "D", "DDS domain id", "0")
       .option("max-participants", "N", "participants the run may have (sizes discovery)", "130")
       .option("join-timeout", "SECONDS", "wait this long for the world and an id", "120")
-      .option("neighbour-timeout", "SECONDS", "wait this long for neighbour states each step", "2")
+      .option("world-timeout", "SECONDS", "exit when the world has been silent this long (it heartbeats every 0.5 s)", "5")
       .option("cells", "SIDE,MARGIN,SLACK", "range-limited discovery: cell side, subscription margin beyond r, re-subscription slack (m), cells per region topic", "3,0,1,6")
       .option("log-level", "LEVEL", "trace, debug, info, warn, error", "warn");
   agent::AgentOptions options;
@@ -33,9 +33,10 @@ int main(int argc, char** argv) {
     spdlog::set_default_logger(spdlog::stderr_color_st("flocktrack"));
     spdlog::set_level(spdlog::level::from_str(cl.get("log-level")));
     options.join_timeout = std::chrono::milliseconds(cl.get_int("join-timeout", 1, 86400) * 1000);
-    options.body_timeout = options.join_timeout;
-    options.neighbour_timeout =
-        std::chrono::milliseconds(static_cast<long long>(cl.get_double("neighbour-timeout") * 1000));
+    const double world_timeout = cl.get_double("world-timeout");
+    if (!(world_timeout >= 1.0 && world_timeout <= 86400.0))
+      throw io::UsageError("--world-timeout must be 1..86400 seconds, got " + cl.get("world-timeout"));
+    options.world_timeout = std::chrono::milliseconds(static_cast<long long>(world_timeout * 1000));
     options.cells = agent::parse_cell_scheme(cl.get("cells"));
     const int domain = static_cast<int>(cl.get_int("domain", 0, 232));
     const int max_participants = static_cast<int>(cl.get_int("max-participants", 2, 10000));

@@ -1,6 +1,7 @@
 #include "flocktrack/common/control_law.hpp"
 
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 
 #include "law_terms.hpp"
@@ -49,17 +50,37 @@ CentreOfMass flock_centre_of_mass(std::span<const AgentState> agents_by_id) {
   return {sum.q / count, sum.p / count};
 }
 
-std::uint64_t id_fingerprint(std::int32_t id) {
-  // splitmix64 finaliser: well spread, so a sum of fingerprints identifies a set.
-  std::uint64_t z = static_cast<std::uint64_t>(static_cast<std::uint32_t>(id)) + 0x9e3779b97f4a7c15ULL;
+namespace {
+std::uint64_t splitmix64(std::uint64_t z) {
+  z += 0x9e3779b97f4a7c15ULL;
   z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
   z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
   return z ^ (z >> 31);
 }
+std::uint64_t bits_of(double x) {
+  std::uint64_t b;
+  std::memcpy(&b, &x, sizeof b);
+  return b;
+}
+}  // namespace
+
+std::uint64_t id_fingerprint(std::int32_t id) {
+  // splitmix64 finaliser: well spread, so a sum of fingerprints identifies a set.
+  return splitmix64(static_cast<std::uint64_t>(static_cast<std::uint32_t>(id)));
+}
+
+std::uint64_t state_fingerprint(const AgentState& a) {
+  // Chained over the id and the exact bits of q and p: a state 1 ulp off
+  // has another fingerprint.
+  std::uint64_t h = id_fingerprint(a.id);
+  for (int d = 0; d < 3; ++d) h = splitmix64(h ^ bits_of(a.q[d]));
+  for (int d = 0; d < 3; ++d) h = splitmix64(h ^ bits_of(a.p[d]));
+  return h;
+}
 
 std::uint64_t neighbour_checksum(std::span<const AgentState> neighbours) {
   std::uint64_t sum = 0;
-  for (const AgentState& nb : neighbours) sum += id_fingerprint(nb.id);
+  for (const AgentState& nb : neighbours) sum += state_fingerprint(nb);
   return sum;
 }
 

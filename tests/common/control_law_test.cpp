@@ -222,9 +222,23 @@ TEST(NeighbourChecksum, OrderIndependentSetFingerprint) {
   const AgentState a{3, Vec::Zero(), Vec::Zero()}, b{8, Vec::Zero(), Vec::Zero()}, c{11, Vec::Zero(), Vec::Zero()};
   const AgentState abc[] = {a, b, c}, cab[] = {c, a, b}, ab[] = {a, b};
   EXPECT_EQ(neighbour_checksum(abc), neighbour_checksum(cab));
-  EXPECT_EQ(neighbour_checksum(abc), id_fingerprint(3) + id_fingerprint(8) + id_fingerprint(11));
+  EXPECT_EQ(neighbour_checksum(abc), state_fingerprint(a) + state_fingerprint(b) + state_fingerprint(c));
   EXPECT_NE(neighbour_checksum(abc), neighbour_checksum(ab));
   EXPECT_EQ(neighbour_checksum({}), 0u);
+}
+
+TEST(NeighbourChecksum, CoversTheValuesNotOnlyTheIds) {
+  // A forged state with the right id but other values must not pass the
+  // world's recall check (issue: a state 0.5 m off passed as correct).
+  const AgentState a{3, Vec(1, 2, 0), Vec(0.5, 0, 0)};
+  AgentState moved = a, faster = a, tiny = a;
+  moved.q.x() += 0.5;
+  faster.p.y() += 0.5;
+  tiny.q.x() = std::nextafter(tiny.q.x(), 2.0);
+  EXPECT_NE(state_fingerprint(a), state_fingerprint(moved));
+  EXPECT_NE(state_fingerprint(a), state_fingerprint(faster));
+  EXPECT_NE(state_fingerprint(a), state_fingerprint(tiny));
+  EXPECT_EQ(state_fingerprint(a), state_fingerprint(AgentState{3, Vec(1, 2, 0), Vec(0.5, 0, 0)}));
 }
 
 // ---------------------------------------------------------------------------

@@ -1,4 +1,6 @@
-// A one-line progress display on stderr, only when stderr is a terminal.
+// Progress of a long run on stderr: a redrawn bar on a terminal, otherwise
+// (a log file, CI) a plain line every few seconds, so a run is never silent
+// until its end.
 #pragma once
 
 #include <chrono>
@@ -9,13 +11,13 @@ namespace flocktrack::cli {
 class Progress {
  public:
   explicit Progress(int total_steps);
-  // Redraws at most every 200 ms.
+  // Redraws the bar at most every 200 ms, or prints a line every 5 s.
   void update(int step, const std::string& extra = "");
   void finish();
 
  private:
   int total_;
-  bool enabled_;
+  bool terminal_;
   std::chrono::steady_clock::time_point start_, last_;
 };
 

@@ -4,7 +4,7 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
-#include <spawn.h>
+#include <sys/prctl.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -15,6 +15,8 @@
 #include <fstream>
 #include <algorithm>
 #include <iostream>
+#include <map>
+#include <optional>
 #include <sstream>
 #include <thread>
 #include <vector>
@@ -56,21 +58,28 @@ void sample_memory(std::vector<Child>& children) {
   }
 }
 
-// Spawns `argv` with stdout to `stdout_fd` (or the log) and stderr to the log file.
+// Spawns `argv` with stdout to `stdout_fd` (or the log) and stderr to the log
+// file. The child gets SIGTERM when the launcher dies, however it dies
+// (PR_SET_PDEATHSIG, set between fork and exec), so no agent outlives a
+// SIGKILLed launcher.
 pid_t spawn(const std::vector<std::string>& argv, const fs::path& log, int stdout_fd) {
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  if (stdout_fd >= 0) posix_spawn_file_actions_adddup2(&actions, stdout_fd, STDOUT_FILENO);
-  else posix_spawn_file_actions_adddup2(&actions, STDERR_FILENO, STDOUT_FILENO);
-  posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
   std::vector<char*> args;
   for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
-  pid_t pid = -1;
-  const int rc = posix_spawn(&pid, argv[0].c_str(), &actions, nullptr, args.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (rc != 0) throw std::runtime_error("cannot start " + argv[0] + ": " + std::strerror(rc));
+  const pid_t parent = getpid();
+  const pid_t pid = fork();
+  if (pid < 0) throw std::runtime_error("cannot start " + argv[0] + ": fork: " + std::strerror(errno));
+  if (pid == 0) {  // only async-signal-safe calls until exec
+    if (prctl(PR_SET_PDEATHSIG, SIGTERM) != 0 || getppid() != parent) _exit(127);  // the launcher is already gone
+    const int err = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    const int in = open("/dev/null", O_RDONLY | O_CLOEXEC);
+    if (err < 0 || in < 0) _exit(127);
+    dup2(err, STDERR_FILENO);
+    dup2(stdout_fd >= 0 ? stdout_fd : err, STDOUT_FILENO);
+    dup2(in, STDIN_FILENO);
+    execve(args[0], args.data(), environ);
+    _exit(127);
+  }
   return pid;
 }
 
@@ -107,6 +116,24 @@ void stop_all(std::vector<Child>& children, std::chrono::milliseconds grace) {
     }
 }
 
+std::string read_text(const fs::path& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// The number after "key": in a flat JSON object such as summary.json.
+std::optional<double> json_number(const std::string& json, const std::string& key) {
+  const auto at = json.find("\"" + key + "\":");
+  if (at == std::string::npos) return std::nullopt;
+  try {
+    return std::stod(json.substr(at + key.size() + 3));
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+}
+
 fs::path sibling(const char* name) {
   std::error_code ec;
   const fs::path self = fs::read_symlink("/proc/self/exe", ec);
@@ -133,7 +160,8 @@ int run_command(int argc, const char* const* argv, const char*) {
       .option("domain", "D", "DDS domain id (default: derived from this process id, so runs do not collide)")
       .option("join-timeout", "SECONDS", "how long the world waits for all agents", "120")
       .option("agent-timeout", "SECONDS",
-              "drop an agent whose control is this late; agents wait 0.4 of it for neighbour states", "10")
+              "drop a remote agent whose control is this late (agents here are dropped only when their process "
+              "is gone: a slow or paused agent costs time, never correctness)", "10")
       .option("stagger-ms", "MS", "pause between agent starts", "10")
       .option("wave", "K", "start agents K at a time, each wave once the previous one has joined (0: all at once)", "20")
       .option("snapshot-every", "K", "write every agent's state every K steps", "50")
@@ -230,6 +258,7 @@ int run_command(int argc, const char* const* argv, const char*) {
   // The world's stdout: "joined k n" and "progress step steps alive" lines.
   std::string buffer;
   int joined = 0, alive = agents;
+  std::map<int, int> id_of_pid;  // from the world's "joined <count> <n> <id> <pid>" lines
   auto read_world_lines = [&](int timeout_ms, auto on_progress) {
     pollfd pfd{world_out[0], POLLIN, 0};
     if (poll(&pfd, 1, timeout_ms) <= 0) return;
@@ -241,7 +270,11 @@ int run_command(int argc, const char* const* argv, const char*) {
       std::string word;
       int a = 0, b = 0;
       line >> word >> a >> b;
-      if (word == "joined") joined = a;
+      if (word == "joined") {
+        joined = a;
+        int id = -1, pid = -1;
+        if (line >> id >> pid) id_of_pid[pid] = id;
+      }
       if (word == "progress" && line >> alive) on_progress(a);
     }
   };
@@ -265,12 +298,9 @@ int run_command(int argc, const char* const* argv, const char*) {
     for (int i = 0; i < agents && !stop.load(); ++i) {
       if (wave > 0 && i > 0 && i % wave == 0) wait_for_joins(i);
       const std::string vendor = agent_dds[i % agent_dds.size()];
-      // Agents give up on a neighbour well before the world gives up on them,
-      // so a dead agent does not get its neighbours dropped too.
       std::vector<std::string> args = {sibling("flocktrack-agent").string(), "--dds", vendor, "--domain",
                                        std::to_string(domain), "--max-participants", std::to_string(agents + 10),
-                                       "--join-timeout", cl.get("join-timeout"), "--neighbour-timeout",
-                                       std::to_string(0.4 * cl.get_double("agent-timeout"))};
+                                       "--join-timeout", cl.get("join-timeout")};
       if (auto cells = cl.get_optional("cells")) args.insert(args.end(), {"--cells", *cells});
       children.push_back({spawn(args, logs / ("agent-" + std::to_string(i) + ".log"), -1), "agent-" + std::to_string(i)});
       if (stagger_ms > 0) std::this_thread::sleep_for(std::chrono::milliseconds(stagger_ms));
@@ -281,14 +311,29 @@ int run_command(int argc, const char* const* argv, const char*) {
     return 1;
   }
 
-  {
-    // Who is who, for users and tests that need to signal one process.
+  // Who is who, for users and tests that need to signal one process: the
+  // launcher's name, the pid, and the world's id once the agent has joined
+  // (logs/id-<id>.log links to that agent's log).
+  auto write_pids = [&] {
     std::ofstream pids(logs / "pids.txt");
-    for (const Child& c : children) pids << c.name << " " << c.pid << "\n";
-  }
+    for (const Child& c : children) {
+      const auto it = id_of_pid.find(c.pid);
+      pids << c.name << " " << c.pid << " " << (it == id_of_pid.end() ? std::string("-") : std::to_string(it->second))
+           << "\n";
+      if (it != id_of_pid.end()) {
+        const fs::path link = logs / ("id-" + std::to_string(it->second) + ".log");
+        std::error_code ignored;
+        fs::remove(link, ignored);
+        fs::create_symlink(c.name + ".log", link, ignored);
+      }
+    }
+  };
+  write_pids();
+  bool pids_complete = false;
 
   // Follow the world's progress lines until it exits.
   Progress progress(scenario.steps);
+  int last_step = 0;
   bool interrupted = false;
   auto next_sample = Clock::now();
   while (children[0].exit_code < 0) {
@@ -302,7 +347,14 @@ int run_command(int argc, const char* const* argv, const char*) {
       stop_all(children, std::chrono::milliseconds(3000));
       break;
     }
-    read_world_lines(200, [&](int step) { progress.update(step, "agents alive " + std::to_string(alive)); });
+    read_world_lines(200, [&](int step) {
+      last_step = step;
+      progress.update(step, "agents alive " + std::to_string(alive));
+    });
+    if (!pids_complete && joined == agents) {
+      write_pids();
+      pids_complete = true;
+    }
     reap(children);
   }
   progress.finish();
@@ -336,8 +388,17 @@ int run_command(int argc, const char* const* argv, const char*) {
               << "\n";
     return 1;
   }
-  std::cout << "flocktrack run: completed in " << wall << " s -> " << out_dir << " (" << failed_agents
-            << " agent processes exited non-zero)\n";
+  // The world's own timing (summary.json), not the launcher's: it excludes
+  // process start-up and shutdown.
+  const std::string summary = read_text(fs::path(out_dir) / "summary.json");
+  std::ostringstream line;
+  line.precision(1);
+  line << std::fixed << "flocktrack run: completed " << last_step << " steps in " << wall << " s";
+  if (const auto join = json_number(summary, "join_s"), first = json_number(summary, "first_step_s"),
+      rate = json_number(summary, "steps_per_s_after_first");
+      join && first && rate)
+    line << " (all joined in " << *join << " s, step 0 in " << *first << " s, then " << *rate << " steps/s)";
+  std::cout << line.str() << " -> " << out_dir << " (" << failed_agents << " agent processes exited non-zero)\n";
   return 0;
 }
 

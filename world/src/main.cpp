@@ -2,6 +2,7 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
+#include <csignal>
 #include <iostream>
 
 #include "flocktrack/io/cli.hpp"
@@ -27,7 +28,9 @@ int main(int argc, char** argv) {
       .option("domain", "D", "DDS domain id", "0")
       .option("max-participants", "N", "participants the run may have (sizes discovery; default agents + 10)")
       .option("join-timeout", "SECONDS", "wait this long for all agents to join", "120")
-      .option("agent-timeout", "SECONDS", "drop an agent whose control is this late", "5")
+      .option("agent-timeout", "SECONDS",
+              "drop a remote agent (another host or container) whose control is this late; local agents are "
+              "dropped only when their process is gone", "10")
       .option("snapshot-every", "K", "write every agent's state every K steps", "50")
       .flag("progress", "print 'progress <step> <steps> <alive>' lines on stdout")
       .option("log-level", "LEVEL", "trace, debug, info, warn, error", "info");
@@ -55,8 +58,10 @@ int main(int argc, char** argv) {
     options.out = cl.get("out");
     options.dds = cl.get("dds");
     options.join_timeout = std::chrono::milliseconds(cl.get_int("join-timeout", 1, 86400) * 1000);
-    options.first_step_timeout = options.join_timeout;
-    options.agent_timeout = std::chrono::milliseconds(static_cast<long long>(cl.get_double("agent-timeout") * 1000));
+    const double agent_timeout = cl.get_double("agent-timeout");
+    if (!(agent_timeout > 0.0 && agent_timeout <= 86400.0))
+      throw io::UsageError("--agent-timeout must be > 0 and <= 86400 seconds, got " + cl.get("agent-timeout"));
+    options.agent_timeout = std::chrono::milliseconds(static_cast<long long>(agent_timeout * 1000));
     options.snapshot_every = static_cast<int>(cl.get_int("snapshot-every", 0, 1000000000));
     options.progress_lines = cl.flag_set("progress");
     const int domain = static_cast<int>(cl.get_int("domain", 0, 232));
@@ -71,6 +76,9 @@ int main(int argc, char** argv) {
     std::cerr << "flocktrack-world: " << e.what() << "\n";
     return 2;
   }
+  // The launcher reads our progress lines; if it dies, the run goes on (and
+  // ends by the parent-death signal the launcher asked for), never by SIGPIPE.
+  std::signal(SIGPIPE, SIG_IGN);
   const auto& stop = io::install_stop_handler();
   try {
     world::WorldNode node(*participant, *scenario, options);

@@ -3,13 +3,17 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
-#include <cmath>
 #include <cstdio>
 #include <map>
+#include <optional>
 #include <random>
+#include <set>
 
+#include "flocktrack/common/backoff.hpp"
 #include "flocktrack/common/initial_state.hpp"
 #include "flocktrack/io/run_recorder.hpp"
+#include "flocktrack/world/agent_liveness.hpp"
+#include "flocktrack/world/control_check.hpp"
 #include "flocktrack/world/load_accounting.hpp"
 #include "flocktrack/world/simulation.hpp"
 
@@ -17,228 +21,442 @@ namespace flocktrack::world {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+using std::chrono::milliseconds;
 using transport::Body;
 using transport::Control;
 using transport::RunPhase;
 
 transport::Vec3 to_vec3(const Vec& v) { return {v.x(), v.y(), v.z()}; }
-
-bool finite(const transport::Vec3& v) {
-  return std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); });
-}
-
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+constexpr milliseconds kHeartbeat{500};  // agents give up on a world silent for --world-timeout (5 s)
+constexpr milliseconds kLivenessEvery{100};
+
+// One joined agent.
+struct Slot {
+  std::uint64_t token = 0;
+  int pid = 0;
+  std::string host;
+  std::optional<LocalProcess> local;  // watched through the kernel when set
+  std::unique_ptr<transport::Writer<Body>> body_writer;
+};
+
+// Where one step stands while the world collects its controls.
+struct StepState {
+  std::vector<AgentState> agents;  // the step's flock, ascending id
+  StepTruth truth;
+  std::vector<int> expected;       // neighbours each agent waits for (revised on drops)
+  std::vector<std::optional<Control>> control;
+  std::vector<Backoff> resend;
+  std::vector<std::optional<Clock::time_point>> rejected_since;
+  std::vector<std::string> drop_reason;  // non-empty: dropped during this step
+  int answered = 0, dropped = 0;
+
+  int index_of(int id) const {
+    const auto it = std::lower_bound(agents.begin(), agents.end(), id,
+                                     [](const AgentState& a, int v) { return a.id < v; });
+    return it != agents.end() && it->id == id ? static_cast<int>(it - agents.begin()) : -1;
+  }
+  bool waiting_for(int i) const { return !control[i] && drop_reason[i].empty(); }
+  int alive() const { return static_cast<int>(agents.size()) - dropped; }
+};
+
+enum class Outcome { Continue, Ended };
+
+class WorldSession {
+ public:
+  WorldSession(transport::Participant& p, const io::Scenario& scenario, const WorldOptions& options,
+               const std::atomic<bool>& stop)
+      : p_(p), scenario_(scenario), options_(options), stop_(stop), n_(scenario.agents),
+        run_id_(std::random_device{}() | (static_cast<std::uint64_t>(std::random_device{}()) << 32)) {}
+
+  int run() {
+    run_start_ = Clock::now();
+    open();
+    if (join_all() == Outcome::Ended) {
+      end_run(RunPhase::Aborted, 0);
+      return 1;
+    }
+    if (start_simulation() == Outcome::Ended) {
+      end_run(RunPhase::Aborted, 0);
+      return 1;
+    }
+    stepping_start_ = Clock::now();
+    world_counters_ = p_.counters().snapshot();
+    while (sim_->step_index() < scenario_.steps && step() == Outcome::Continue) {}
+    return finish();
+  }
+
+ private:
+  // ---- join ---------------------------------------------------------------------
+
+  void open() {
+    config_reader_ = p_.create_reader<transport::RunConfig>();
+    config_writer_ = p_.create_writer<transport::RunConfig>();
+    status_writer_ = p_.create_writer<transport::RunStatus>();
+    assignment_writer_ = p_.create_writer<transport::Assignment>();
+    join_reader_ = p_.create_reader<transport::JoinRequest>();
+    control_reader_ = p_.create_reader<Control>();
+    config_writer_->write({run_id_, scenario_.text, std::string(law_name(options_.law)), n_});
+    heartbeat(0, true);
+  }
+
+  Outcome join_all() {
+    const auto deadline = Clock::now() + options_.join_timeout;
+    std::vector<transport::JoinRequest> joins;
+    while (static_cast<int>(slots_.size()) < n_) {
+      if (housekeeping(0) == Outcome::Ended) return Outcome::Ended;
+      if (Clock::now() >= deadline) {
+        reason_ = "only " + std::to_string(slots_.size()) + " of " + std::to_string(n_) + " agents joined within " +
+                  std::to_string(options_.join_timeout.count() / 1000) + " s";
+        spdlog::error("world: {}", reason_);
+        return Outcome::Ended;
+      }
+      p_.wait_for_data(milliseconds(100));
+      joins.clear();
+      join_reader_->take(joins);
+      for (const auto& j : joins) admit(j);
+    }
+    spdlog::info("world: all {} agents joined in {:.2f} s", n_, seconds_since(run_start_));
+    return Outcome::Continue;
+  }
+
+  void admit(const transport::JoinRequest& j) {
+    if (tokens_.count(j.token)) return;
+    if (static_cast<int>(slots_.size()) >= n_) {
+      if (refused_.insert(j.token).second)
+        spdlog::warn("world: refused a join request from pid {} on {}: all {} slots are taken ({} refused so far)",
+                     j.pid, j.host, n_, refused_.size());
+      return;
+    }
+    const int id = static_cast<int>(slots_.size());
+    tokens_[j.token] = id;
+    Slot slot;
+    slot.token = j.token;
+    slot.pid = j.pid;
+    slot.host = j.host;
+    slot.local = find_local_agent(j.pid, j.host);
+    slot.body_writer = p_.create_writer<Body>({}, "a" + std::to_string(id));  // agent id alone reads it
+    slots_.push_back(std::move(slot));
+    assignment_writer_->write({j.token, id});
+    spdlog::info("world: agent pid {} on {} is id {} ({}/{}){}", j.pid, j.host, id, id + 1, n_,
+                 slots_.back().local ? "" : ", remote: dropped after --agent-timeout of silence");
+    print_line("joined " + std::to_string(id + 1) + " " + std::to_string(n_) + " " + std::to_string(id) + " " +
+               std::to_string(j.pid));
+  }
+
+  Outcome start_simulation() {
+    try {
+      sim_.emplace(scenario_, options_.law,
+                   options_.initial.empty() ? random_initial_state(n_, scenario_.dimensions, scenario_.seed,
+                                                                   scenario_.box_lo, scenario_.box_hi)
+                                            : options_.initial);
+    } catch (const std::exception& e) {
+      reason_ = e.what();
+      spdlog::error("world: {}", reason_);
+      return Outcome::Ended;
+    }
+    io::RecorderOptions rec;
+    rec.source = "world";
+    rec.dds = options_.dds;
+    rec.snapshot_every = options_.snapshot_every;
+    recorder_.emplace(options_.out, scenario_, options_.law, rec);
+    recorder_->record_initial(sim_->agents(), sim_->metrics());
+    load_.emplace(options_.out);
+    return Outcome::Continue;
+  }
+
+  // ---- one lock-step step ---------------------------------------------------------
+
+  Outcome step() {
+    const int k = sim_->step_index();
+    const auto step_start = Clock::now();
+    const TargetState target = sim_->target_now();
+    StepState s;
+    s.agents.assign(sim_->agents().begin(), sim_->agents().end());
+    s.truth = step_truth(sim_->model(), s.agents, sim_->neighbours(), target);
+    const std::size_t n = s.agents.size();
+    s.expected = s.truth.neighbour_count;
+    s.control.resize(n);
+    s.rejected_since.resize(n);
+    s.drop_reason.resize(n);
+    const auto first = std::chrono::duration_cast<Backoff::Duration>(
+        std::max<Clock::duration>(options_.repeat_first, 3 * step_time_));
+    s.resend.assign(n, Backoff(first, options_.repeat_cap));
+    for (std::size_t i = 0; i < n; ++i) send_body(s, static_cast<int>(i), target, k);
+
+    if (collect(s, target, k) == Outcome::Ended) return Outcome::Ended;
+
+    // Recall against ground truth, load, drops.
+    int misses = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!s.control[i]) continue;
+      const Control& c = *s.control[i];
+      if (c.neighbour_count != s.truth.neighbour_count[i] || c.neighbour_checksum != s.truth.neighbour_checksum[i]) {
+        misses += std::max(1, s.truth.neighbour_count[i] - c.neighbour_count);
+        spdlog::warn("world: step {}: agent {} used {} neighbour states, ground truth has {}{}", k, c.id,
+                     c.neighbour_count, s.truth.neighbour_count[i],
+                     c.neighbour_count == s.truth.neighbour_count[i] ? " (other states)" : "");
+      }
+      load_->add(c.load, s.truth.neighbour_count[i]);
+    }
+    misses_ += misses;
+    const auto now_counters = p_.counters().snapshot();
+    load_->end_step(k, now_counters - world_counters_);
+    world_counters_ = now_counters;
+
+    std::vector<Vec> u;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (s.control[i]) {
+        u.push_back(Vec(s.control[i]->u[0], s.control[i]->u[1], s.control[i]->u[2]));
+        continue;
+      }
+      const int id = s.agents[i].id;
+      recorder_->record_dropped(id, k, s.drop_reason[i]);
+      dropped_.push_back(id);
+      sim_->remove_agent(id);
+      slots_[id].body_writer.reset();
+    }
+    if (sim_->agents().empty()) {
+      reason_ = "no agent left at step " + std::to_string(k);
+      return Outcome::Ended;
+    }
+    try {
+      sim_->advance(u);
+    } catch (const std::exception& e) {
+      reason_ = "step " + std::to_string(k) + ": " + e.what();
+      spdlog::error("world: {}", reason_);
+      return Outcome::Ended;
+    }
+
+    io::StepExtras extras;
+    extras.alive = static_cast<int>(sim_->agents().size());
+    extras.neighbour_misses = misses;
+    extras.step_wall_s = seconds_since(step_start);
+    if (k == 0) first_step_s_ = extras.step_wall_s;
+    else step_time_ = (3 * step_time_ + (Clock::now() - step_start)) / 4;
+    recorder_->record_step(sim_->step_index(), sim_->time(), sim_->metrics(),
+                           scenario_.target->position(sim_->time()), sim_->agents(), extras);
+    print_line("progress " + std::to_string(sim_->step_index()) + " " + std::to_string(scenario_.steps) + " " +
+               std::to_string(sim_->agents().size()));
+    return Outcome::Continue;
+  }
+
+  void send_body(StepState& s, int i, const TargetState& target, int k) {
+    const AgentState& a = s.agents[i];
+    Body b;
+    b.id = a.id;
+    b.step = static_cast<std::uint32_t>(k);
+    b.t = sim_->time();
+    b.q = to_vec3(a.q);
+    b.p = to_vec3(a.p);
+    b.target_q = to_vec3(target.q);
+    b.target_p = to_vec3(target.p);
+    b.expected_neighbours = s.expected[i];
+    b.alive = s.alive();
+    slots_[a.id].body_writer->write(b);
+    s.resend[i].restart(Clock::now());
+  }
+
+  // Takes controls until every agent of the step answered or was dropped.
+  Outcome collect(StepState& s, const TargetState& target, int k) {
+    std::vector<Control> incoming;
+    auto next_liveness = Clock::now() + kLivenessEvery;
+    const auto step_start = Clock::now();
+    while (s.answered + s.dropped < static_cast<int>(s.agents.size())) {
+      if (housekeeping(k) == Outcome::Ended) return Outcome::Ended;
+      incoming.clear();
+      control_reader_->take(incoming);
+      for (const Control& c : incoming) judge(s, c, k);
+
+      const auto now = Clock::now();
+      bool revised = false;
+      if (now >= next_liveness) {
+        revised = drop_the_dead(s, now - step_start);
+        next_liveness = now + kLivenessEvery;
+      }
+      auto wake = now + milliseconds(50);
+      for (std::size_t i = 0; i < s.agents.size(); ++i) {
+        if (!s.waiting_for(static_cast<int>(i))) continue;
+        if (revised || s.resend[i].due(now)) {
+          ++body_resends_;
+          send_body(s, static_cast<int>(i), target, k);
+          if (!revised) s.resend[i].sent(now);
+        }
+        wake = std::min(wake, s.resend[i].next_due());
+      }
+      if (s.answered + s.dropped < static_cast<int>(s.agents.size()))
+        p_.wait_for_data(std::max(milliseconds(1), std::chrono::ceil<milliseconds>(wake - Clock::now())));
+    }
+    return Outcome::Continue;
+  }
+
+  void judge(StepState& s, const Control& c, int k) {
+    if (c.step != static_cast<std::uint32_t>(k)) {
+      if (c.step + 1 != static_cast<std::uint32_t>(k)) reject(c, "a control for step " + std::to_string(c.step));
+      return;  // step k − 1: a repeat from an agent still waiting for its body
+    }
+    const int i = s.index_of(c.id);
+    if (i < 0) return reject(c, "a control for an id not in the flock");
+    if (!s.waiting_for(i)) return;  // a repeat
+    switch (check_control(c, s.truth, i, s.dropped == 0)) {
+      case ControlVerdict::Exact: ++exact_; break;
+      case ControlVerdict::Inexact: ++inexact_; break;
+      case ControlVerdict::Rejected:
+        if (!s.rejected_since[i]) s.rejected_since[i] = Clock::now();
+        return reject(c, "a control that disagrees with the world's recomputation");
+    }
+    s.control[i] = c;
+    ++s.answered;
+  }
+
+  void reject(const Control& c, const std::string& what) {
+    ++rejected_;
+    if (reported_bad_.insert(c.id).second)
+      spdlog::warn("world: rejected {} (id {}, step {}, u = [{}, {}, {}]); further ones from this id are counted only",
+                   what, c.id, c.step, c.u[0], c.u[1], c.u[2]);
+  }
+
+  // Drops agents whose process is gone (or, remote, silent past the deadline,
+  // or sending only rejected controls); true when the step's counts changed.
+  bool drop_the_dead(StepState& s, Clock::duration waited) {
+    bool changed = false;
+    for (std::size_t i = 0; i < s.agents.size(); ++i) {
+      if (!s.waiting_for(static_cast<int>(i))) continue;
+      const int id = s.agents[i].id;
+      const Slot& slot = slots_[id];
+      std::string why;
+      if (slot.local && probe(*slot.local) == Liveness::Dead) why = "its process (pid " + std::to_string(slot.pid) + ") is gone";
+      else if (!slot.local && waited > options_.agent_timeout) why = "no control within the deadline (remote agent)";
+      else if (s.rejected_since[i] && Clock::now() - *s.rejected_since[i] > options_.reject_timeout)
+        why = "it sent only rejected controls for " + std::to_string(options_.reject_timeout.count()) + " ms";
+      if (why.empty()) continue;
+      spdlog::warn("world: agent {} dropped at step {}: {}", id, sim_->step_index(), why);
+      s.drop_reason[i] = why;
+      ++s.dropped;
+      changed = true;
+      assignment_writer_->write({slot.token, -1});  // tells a process that comes back that it was dropped
+    }
+    if (!changed) return false;
+    const NeighbourLists& nb = sim_->neighbours();
+    for (std::size_t i = 0; i < s.agents.size(); ++i) {
+      int count = 0;
+      for (int j : nb.of(static_cast<int>(i))) count += s.drop_reason[j].empty();
+      s.expected[i] = count;
+    }
+    return true;
+  }
+
+  // ---- all phases ---------------------------------------------------------------
+
+  // Heartbeat, a foreign world on the domain, a stop request.
+  Outcome housekeeping(int k) {
+    if (stop_.load()) {
+      reason_ = "stopped at step " + std::to_string(k);
+      return Outcome::Ended;
+    }
+    heartbeat(k, false);
+    foreign_.clear();
+    config_reader_->take(foreign_);
+    for (const auto& c : foreign_) {
+      if (c.run_id == run_id_) continue;
+      reason_ = "another flocktrack world (run id " + std::to_string(c.run_id) +
+                ") publishes on this DDS domain; refusing to share it (give each run its own --domain)";
+      spdlog::error("world: {}", reason_);
+      return Outcome::Ended;
+    }
+    return Outcome::Continue;
+  }
+
+  void heartbeat(int k, bool now) {
+    if (!now && Clock::now() < next_heartbeat_) return;
+    status_writer_->write({run_id_, RunPhase::Running, static_cast<std::uint32_t>(k), ""});
+    next_heartbeat_ = Clock::now() + kHeartbeat;
+  }
+
+  void end_run(RunPhase phase, int step) {
+    status_writer_->write({run_id_, phase, static_cast<std::uint32_t>(step), reason_});
+    // Give the status a moment to reach the agents before the participant goes.
+    const auto until = Clock::now() + milliseconds(500);
+    while (Clock::now() < until) p_.wait_for_data(milliseconds(50));
+  }
+
+  void print_line(const std::string& line) {
+    if (!options_.progress_lines) return;
+    // A launcher that died leaves a closed pipe: the world goes on (main ignores SIGPIPE).
+    std::fputs((line + "\n").c_str(), stdout);
+    std::fflush(stdout);
+  }
+
+  int finish() {
+    const bool completed = sim_->step_index() >= scenario_.steps;
+    const double stepping_s = seconds_since(stepping_start_);
+    end_run(completed ? RunPhase::Done : RunPhase::Aborted, sim_->step_index());
+    io::JsonObject& extras = recorder_->summary_extras();
+    extras.integer("neighbour_misses", misses_);
+    std::string dropped_json = "[";
+    for (std::size_t i = 0; i < dropped_.size(); ++i) dropped_json += (i ? ", " : "") + std::to_string(dropped_[i]);
+    extras.raw("dropped_agents", dropped_json + "]");
+    extras.integer("agents_final", static_cast<std::int64_t>(sim_->agents().size()));
+    extras.integer("controls_exact", exact_);
+    extras.integer("controls_inexact", inexact_);
+    extras.integer("controls_rejected", rejected_);
+    extras.integer("body_resends", body_resends_);
+    extras.integer("join_requests_refused", static_cast<std::int64_t>(refused_.size()));
+    extras.number("join_s", std::chrono::duration<double>(stepping_start_ - run_start_).count());
+    extras.number("first_step_s", first_step_s_);
+    extras.number("stepping_s", stepping_s);
+    extras.number("steps_per_s", sim_->step_index() / stepping_s);
+    // Steady stepping rate, without step 0's discovery wait.
+    extras.number("steps_per_s_after_first",
+                  sim_->step_index() > 1 ? (sim_->step_index() - 1) / (stepping_s - first_step_s_) : 0.0);
+    load_->write_summary(extras);
+    recorder_->finish(sim_->agents(), completed, reason_, seconds_since(run_start_));
+    spdlog::info("world: {} {} steps in {:.2f} s ({:.1f} steps/s), neighbour misses {}, dropped {}, controls "
+                 "exact {} inexact {} rejected {}",
+                 completed ? "completed" : "stopped after", sim_->step_index(), stepping_s,
+                 sim_->step_index() / stepping_s, misses_, dropped_.size(), exact_, inexact_, rejected_);
+    return completed ? 0 : 1;
+  }
+
+  transport::Participant& p_;
+  const io::Scenario& scenario_;
+  const WorldOptions& options_;
+  const std::atomic<bool>& stop_;
+  const int n_;
+  const std::uint64_t run_id_;
+
+  std::unique_ptr<transport::Reader<transport::RunConfig>> config_reader_;
+  std::unique_ptr<transport::Writer<transport::RunConfig>> config_writer_;
+  std::unique_ptr<transport::Writer<transport::RunStatus>> status_writer_;
+  std::unique_ptr<transport::Writer<transport::Assignment>> assignment_writer_;
+  std::unique_ptr<transport::Reader<transport::JoinRequest>> join_reader_;
+  std::unique_ptr<transport::Reader<Control>> control_reader_;
+
+  std::vector<Slot> slots_;  // by id
+  std::map<std::uint64_t, int> tokens_;
+  std::set<std::uint64_t> refused_;
+  std::vector<transport::RunConfig> foreign_;
+
+  std::optional<Simulation> sim_;
+  std::optional<io::RunRecorder> recorder_;
+  std::optional<LoadAccounting> load_;
+  transport::CountersSnapshot world_counters_;
+
+  Clock::time_point run_start_, stepping_start_, next_heartbeat_;
+  Clock::duration step_time_{0};
+  double first_step_s_ = 0.0;
+  std::string reason_;
+  std::int64_t misses_ = 0, exact_ = 0, inexact_ = 0, rejected_ = 0, body_resends_ = 0;
+  std::vector<int> dropped_;
+  std::set<int> reported_bad_;
+};
 
 }  // namespace
 
 WorldNode::WorldNode(transport::Participant& participant, const io::Scenario& scenario, WorldOptions options)
     : participant_(participant), scenario_(scenario), options_(std::move(options)) {}
 
-int WorldNode::run(const std::atomic<bool>& stop) {
-  auto& p = participant_;
-  const auto run_start = Clock::now();
-  const int n = scenario_.agents;
-  const std::uint64_t run_id = std::random_device{}();
-
-  auto config_writer = p.create_writer<transport::RunConfig>();
-  auto status_writer = p.create_writer<transport::RunStatus>();
-  auto assignment_writer = p.create_writer<transport::Assignment>();
-  auto join_reader = p.create_reader<transport::JoinRequest>();
-  auto control_reader = p.create_reader<Control>();
-  config_writer->write({run_id, scenario_.text, std::string(law_name(options_.law)), n});
-  status_writer->write({run_id, RunPhase::Running, 0, ""});
-
-  auto end_run = [&](RunPhase phase, std::uint32_t step, const std::string& reason) {
-    status_writer->write({run_id, phase, step, reason});
-    // Give the status a moment to reach the agents before the participant goes.
-    const auto until = Clock::now() + std::chrono::milliseconds(500);
-    while (Clock::now() < until) p.wait_for_data(std::chrono::milliseconds(50));
-  };
-
-  // 1. Joins: ids in join order, so identical agent processes need no flags.
-  std::map<std::uint64_t, int> id_of_token;
-  std::vector<std::unique_ptr<transport::Writer<Body>>> body_writers(n);
-  std::vector<transport::JoinRequest> joins;
-  const auto join_deadline = Clock::now() + options_.join_timeout;
-  while (static_cast<int>(id_of_token.size()) < n) {
-    if (stop.load()) {
-      end_run(RunPhase::Aborted, 0, "world stopped");
-      return 1;
-    }
-    if (Clock::now() >= join_deadline) {
-      const std::string why = "only " + std::to_string(id_of_token.size()) + " of " + std::to_string(n) +
-                              " agents joined within " + std::to_string(options_.join_timeout.count() / 1000) + " s";
-      spdlog::error("world: {}", why);
-      end_run(RunPhase::Aborted, 0, why);
-      return 1;
-    }
-    p.wait_for_data(std::chrono::milliseconds(100));
-    joins.clear();
-    join_reader->take(joins);
-    for (const auto& j : joins) {
-      if (id_of_token.count(j.token) || static_cast<int>(id_of_token.size()) >= n) continue;
-      const int id = static_cast<int>(id_of_token.size());
-      id_of_token[j.token] = id;
-      body_writers[id] = p.create_writer<Body>({}, "a" + std::to_string(id));  // agent id alone reads it
-      assignment_writer->write({j.token, id});
-      spdlog::info("world: agent pid {} on {} is id {} ({}/{})", j.pid, j.host, id, id + 1, n);
-      if (options_.progress_lines) {
-        std::printf("joined %d %d\n", id + 1, n);
-        std::fflush(stdout);
-      }
-    }
-  }
-  spdlog::info("world: all {} agents joined in {:.2f} s", n, seconds_since(run_start));
-
-  // 2. Lock-step.
-  Simulation sim(scenario_, options_.law,
-                 options_.initial.empty() ? random_initial_state(n, scenario_.dimensions, scenario_.seed,
-                                                                 scenario_.box_lo, scenario_.box_hi)
-                                          : options_.initial);
-  io::RecorderOptions rec;
-  rec.source = "world";
-  rec.dds = options_.dds;
-  rec.snapshot_every = options_.snapshot_every;
-  io::RunRecorder recorder(options_.out, scenario_, options_.law, rec);
-  recorder.record_initial(sim.agents(), sim.metrics());
-  LoadAccounting load(options_.out);
-
-  std::int64_t misses_total = 0;
-  std::vector<int> dropped;
-  std::vector<Control> incoming;
-  std::map<int, Control> controls;
-  std::vector<Vec> u;
-  const auto stepping_start = Clock::now();
-  auto world_counters = p.counters().snapshot();
-  bool completed = true;
-  std::string reason;
-  double first_step_s = 0.0;  // step 0 waits for every agent to discover its neighbours
-
-  for (int k = 0; k < scenario_.steps; ++k) {
-    const auto step_start = Clock::now();
-    const TargetState target = sim.target_now();
-    const auto agents = sim.agents();
-    const NeighbourLists& nb = sim.neighbours();
-    const int alive = static_cast<int>(agents.size());
-    for (int i = 0; i < alive; ++i) {
-      Body b;
-      b.id = agents[i].id;
-      b.step = static_cast<std::uint32_t>(k);
-      b.t = sim.time();
-      b.q = to_vec3(agents[i].q);
-      b.p = to_vec3(agents[i].p);
-      b.target_q = to_vec3(target.q);
-      b.target_p = to_vec3(target.p);
-      b.expected_neighbours = nb.count(i);
-      b.alive = alive;
-      body_writers[b.id]->write(b);
-    }
-
-    // Every alive agent's control for step k, or its deadline.
-    controls.clear();
-    const auto deadline = Clock::now() + (k == 0 ? options_.first_step_timeout : options_.agent_timeout);
-    while (static_cast<int>(controls.size()) < alive && Clock::now() < deadline && !stop.load()) {
-      p.wait_for_data(std::chrono::milliseconds(50));
-      incoming.clear();
-      control_reader->take(incoming);
-      for (const Control& c : incoming) {
-        if (c.step != static_cast<std::uint32_t>(k) || !finite(c.u)) {
-          if (!finite(c.u)) spdlog::warn("world: rejected a non-finite control from id {}", c.id);
-          continue;
-        }
-        // agents are in ascending id order (Simulation keeps them so).
-        const bool is_alive = std::binary_search(agents.begin(), agents.end(), AgentState{c.id},
-                                                 [](const AgentState& a, const AgentState& b) { return a.id < b.id; });
-        if (is_alive) controls[c.id] = c;
-      }
-    }
-    if (stop.load()) {
-      completed = false;
-      reason = "stopped at step " + std::to_string(k);
-      break;
-    }
-
-    // Neighbour recall against ground truth; drop the silent agents.
-    int step_misses = 0;
-    std::vector<int> silent;
-    for (int i = 0; i < alive; ++i) {
-      const int id = agents[i].id;
-      const auto it = controls.find(id);
-      if (it == controls.end()) {
-        silent.push_back(id);
-        continue;
-      }
-      std::uint64_t truth = 0;
-      for (int j : nb.of(i)) truth += id_fingerprint(agents[j].id);
-      const Control& c = it->second;
-      if (c.neighbour_count != nb.count(i) || c.neighbour_checksum != truth) {
-        const int missed = std::max(1, nb.count(i) - c.neighbour_count);
-        step_misses += missed;
-        spdlog::warn("world: step {}: agent {} used {} neighbours, ground truth has {}", k, id, c.neighbour_count,
-                     nb.count(i));
-      }
-      load.add(c.load, nb.count(i));
-    }
-    misses_total += step_misses;
-    const auto now_counters = p.counters().snapshot();
-    load.end_step(k, now_counters - world_counters);
-    world_counters = now_counters;
-
-    u.clear();
-    for (const AgentState& a : agents)
-      if (const auto it = controls.find(a.id); it != controls.end())
-        u.push_back(Vec(it->second.u[0], it->second.u[1], it->second.u[2]));
-    if (!silent.empty()) {
-      // Integrate only the agents that answered; the silent ones leave the flock.
-      for (int id : silent) {
-        spdlog::warn("world: agent {} sent no control for step {} within the deadline: dropped", id, k);
-        recorder.record_dropped(id, k, "no control within the deadline");
-        dropped.push_back(id);
-        sim.remove_agent(id);
-        body_writers[id].reset();
-      }
-      if (sim.agents().empty()) {
-        completed = false;
-        reason = "no agent left at step " + std::to_string(k);
-        break;
-      }
-    }
-    sim.advance(u);
-
-    io::StepExtras extras;
-    extras.alive = static_cast<int>(sim.agents().size());
-    extras.neighbour_misses = step_misses;
-    extras.step_wall_s = seconds_since(step_start);
-    if (k == 0) first_step_s = extras.step_wall_s;
-    recorder.record_step(sim.step_index(), sim.time(), sim.metrics(), scenario_.target->position(sim.time()),
-                         sim.agents(), extras);
-    if (options_.progress_lines) {
-      std::printf("progress %d %d %zu\n", sim.step_index(), scenario_.steps, sim.agents().size());
-      std::fflush(stdout);
-    }
-  }
-
-  const double stepping_s = seconds_since(stepping_start);
-  end_run(completed ? RunPhase::Done : RunPhase::Aborted, static_cast<std::uint32_t>(sim.step_index()), reason);
-
-  io::JsonObject& extras = recorder.summary_extras();
-  extras.integer("neighbour_misses", misses_total);
-  std::string dropped_json = "[";
-  for (std::size_t i = 0; i < dropped.size(); ++i) dropped_json += (i ? ", " : "") + std::to_string(dropped[i]);
-  extras.raw("dropped_agents", dropped_json + "]");
-  extras.integer("agents_final", static_cast<std::int64_t>(sim.agents().size()));
-  extras.number("join_s", std::chrono::duration<double>(stepping_start - run_start).count());
-  extras.number("first_step_s", first_step_s);
-  extras.number("stepping_s", stepping_s);
-  extras.number("steps_per_s", sim.step_index() / stepping_s);
-  // Steady stepping rate, without step 0's discovery wait.
-  extras.number("steps_per_s_after_first", sim.step_index() > 1 ? (sim.step_index() - 1) / (stepping_s - first_step_s) : 0.0);
-  load.write_summary(extras);
-  recorder.finish(sim.agents(), completed, reason, seconds_since(run_start));
-  spdlog::info("world: {} {} steps in {:.2f} s ({:.1f} steps/s), neighbour misses {}, dropped {}",
-               completed ? "completed" : "stopped after", sim.step_index(), stepping_s, sim.step_index() / stepping_s,
-               misses_total, dropped.size());
-  return completed ? 0 : 1;
-}
+int WorldNode::run(const std::atomic<bool>& stop) { return WorldSession(participant_, scenario_, options_, stop).run(); }
 
 }  // namespace flocktrack::world

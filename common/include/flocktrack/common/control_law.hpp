@@ -54,9 +54,11 @@ CentreOfMass local_centre_of_mass(const AgentState& self, std::span<const AgentS
 // CoM of a flock given in ascending id order (eq. 12).
 CentreOfMass flock_centre_of_mass(std::span<const AgentState> agents_by_id);
 
-// An order-independent fingerprint of a neighbour id set, so the world can
-// check an agent used exactly the true neighbours without sending the list.
+// An order-independent fingerprint of the neighbour states an agent used
+// (ids and the exact values of q and p), so the world can check that an
+// agent used exactly the true neighbours' true states without the list.
 std::uint64_t neighbour_checksum(std::span<const AgentState> neighbours);
+std::uint64_t state_fingerprint(const AgentState& a);
 std::uint64_t id_fingerprint(std::int32_t id);
 
 }  // namespace flocktrack

@@ -38,14 +38,21 @@ struct TopicTraits;
     static constexpr TopicQos qos{RELIABLE, TRANSIENT, DEPTH, KEYED};       \
   };
 
-//               type           id          DDS topic name   rel.  t-local depth keyed
-FLOCKTRACK_TOPIC(JoinRequest,   Join,       "ft_join",       true, true,   1,    true)   // key: token
-FLOCKTRACK_TOPIC(Assignment,    Assignment, "ft_assignment", true, true,   1,    true)   // key: token
-FLOCKTRACK_TOPIC(RunConfig,     Config,     "ft_config",     true, true,   1,    false)
-FLOCKTRACK_TOPIC(RunStatus,     Status,     "ft_status",     true, true,   1,    false)
-FLOCKTRACK_TOPIC(Body,          Body,       "ft_body",       true, true,   2,    true)   // key: id
-FLOCKTRACK_TOPIC(NeighborState, State,      "ft_state",      true, true,   2,    true)   // key: id
-FLOCKTRACK_TOPIC(Control,       Control,    "ft_control",    true, false,  4,    true)   // key: id
+// The run's set-up and end travel reliable and transient-local: rare, and a
+// late joiner must see them. The per-step data (Body, State, Control)
+// travels best-effort and volatile: a reliable writer makes every reader
+// acknowledge every sample (Fast DDS 2.9 piggybacks a HEARTBEAT on each DATA
+// once a keep-last history is full), which was most of the datagrams and
+// CPU of a step. Lock-step repairs losses itself: the nodes repeat what an
+// open step still lacks (agent_node.hpp, world_node.hpp).
+//               type           id          DDS topic name   rel.   t-local depth keyed
+FLOCKTRACK_TOPIC(JoinRequest,   Join,       "ft_join",       true,  true,   1,    true)   // key: token
+FLOCKTRACK_TOPIC(Assignment,    Assignment, "ft_assignment", true,  true,   1,    true)   // key: token
+FLOCKTRACK_TOPIC(RunConfig,     Config,     "ft_config",     true,  true,   1,    false)
+FLOCKTRACK_TOPIC(RunStatus,     Status,     "ft_status",     true,  true,   1,    false)
+FLOCKTRACK_TOPIC(Body,          Body,       "ft_body",       false, false,  2,    true)   // key: id
+FLOCKTRACK_TOPIC(NeighborState, State,      "ft_state",      false, false,  2,    true)   // key: id
+FLOCKTRACK_TOPIC(Control,       Control,    "ft_control",    false, false,  4,    true)   // key: id
 #undef FLOCKTRACK_TOPIC
 
 std::string_view topic_name(Topic topic);

@@ -1,7 +1,23 @@
 // The world process: owns the clock, the scenario, the obstacles and the
 // target; assigns ids to agents as they join; runs the lock-step protocol
-// (DESIGN §5) and integrates the physics with the engine's code path;
-// records ground truth, neighbour recall and message load.
+// and integrates the physics with the engine's code path; records ground
+// truth, neighbour recall and message load.
+//
+// The lock-step protocol, world side (the agent's half is in agent_node.hpp):
+//   join     publish RunConfig and a RunStatus heartbeat (every 0.5 s, all
+//            run long: agents leave when it stops); give each JoinRequest
+//            the next id by Assignment, until n agents joined;
+//   body     write Body(k) to each agent: its state, the target and how
+//            many in-range neighbours it must wait for (best-effort);
+//   collect  take Control(k) from every alive agent, checking each against
+//            the world's own recomputation (control_check.hpp); re-send
+//            Body(k) with a doubling back-off to agents still silent (a
+//            lost body); drop only the dead (agent_liveness.hpp), then
+//            re-send Body(k) with revised counts to the agents that were
+//            waiting for a dropped neighbour;
+//   advance  integrate, record, next step.
+// A dropped agent's Assignment is revoked (id -1), so a process that comes
+// back learns it was dropped and exits.
 #pragma once
 
 #include <atomic>
@@ -20,21 +36,29 @@ struct WorldOptions {
   std::filesystem::path out = "out/world";
   std::string dds;  // recorded in the outputs
   std::chrono::milliseconds join_timeout{120000};  // for all agents to join
-  // First step: every agent must have discovered its neighbours, so longer.
-  std::chrono::milliseconds first_step_timeout{120000};
-  // Later steps: an agent whose control is this late is dropped.
-  std::chrono::milliseconds agent_timeout{5000};
+  // Only for agents the world cannot watch through the kernel (another host
+  // or container): drop one whose control is this late. Local agents are
+  // waited for as long as their process lives.
+  std::chrono::milliseconds agent_timeout{10000};
+  // An agent that sends nothing but rejected controls for this long is dropped.
+  std::chrono::milliseconds reject_timeout{10000};
+  // Body re-sends to a silent agent: the first after max(repeat_first,
+  // 3 x the recent step time), doubling up to repeat_cap.
+  std::chrono::milliseconds repeat_first{30};
+  std::chrono::milliseconds repeat_cap{250};
   int snapshot_every = 50;
   // Start from this state (ascending ids 0..n-1) instead of the scenario's seed.
   std::vector<AgentState> initial;
-  // Print "progress <step> <steps> <alive>" lines on stdout for the launcher.
+  // Print "joined <count> <n> <id> <pid>" and "progress <step> <steps> <alive>"
+  // lines on stdout for the launcher.
   bool progress_lines = false;
 };
 
 class WorldNode {
  public:
   WorldNode(transport::Participant& participant, const io::Scenario& scenario, WorldOptions options);
-  // 0: the run completed; 1: it failed (agents missing, no agent left, stop).
+  // 0: the run completed; 1: it failed (agents missing, no agent left,
+  // diverging physics, another world on the domain, stop).
   int run(const std::atomic<bool>& stop);
 
  private:

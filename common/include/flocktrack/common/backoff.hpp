@@ -1,0 +1,41 @@
+// When to send a repeat of a sample that may have been lost. The lock-step
+// data travels best-effort: nothing is acknowledged, so a sender repeats
+// what an open step still needs, first after `first`, then at doubling
+// intervals up to `cap`. A healthy step ends before the first repeat, so
+// repeats cost nothing unless something was lost, a match was late or a
+// process was slow; doubling keeps a long stall (a paused process) from
+// flooding the others. Pure: the caller passes the clock.
+#pragma once
+
+#include <algorithm>
+#include <chrono>
+
+namespace flocktrack {
+
+class Backoff {
+ public:
+  using Clock = std::chrono::steady_clock;
+  using Duration = std::chrono::microseconds;
+
+  Backoff(Duration first, Duration cap) : first_(first), cap_(std::max(first, cap)) {}
+
+  // The original was sent at `now`: the first repeat is due `first` later.
+  void restart(Clock::time_point now) {
+    interval_ = first_;
+    due_ = now + interval_;
+  }
+  bool due(Clock::time_point now) const { return now >= due_; }
+  // A repeat was sent at `now`: the next one waits twice as long (up to cap).
+  void sent(Clock::time_point now) {
+    interval_ = std::min(cap_, interval_ * 2);
+    due_ = now + interval_;
+  }
+  Clock::time_point next_due() const { return due_; }
+
+ private:
+  Duration first_, cap_;
+  Duration interval_{0};
+  Clock::time_point due_{};
+};
+
+}  // namespace flocktrack
