@@ -1,0 +1,179 @@
+// Test support: one way to build, recognise and compare a sample of every
+// message type, so that a test can run over every Topic of topics.hpp and
+// check each against the QoS topic_qos() gives it at run time.
+#pragma once
+
+#include <bit>
+#include <cstdint>
+#include <string>
+#include <tuple>
+#include <vector>
+
+#include "flocktrack/transport/messages.hpp"
+#include "flocktrack/transport/topics.hpp"
+
+namespace flocktrack::testing {
+
+namespace ft = flocktrack::transport;
+
+// Calls f.template operator()<T>() for every message type, in Topic order.
+template <class F>
+void for_each_topic(F&& f) {
+  f.template operator()<ft::JoinRequest>();
+  f.template operator()<ft::Assignment>();
+  f.template operator()<ft::RunConfig>();
+  f.template operator()<ft::RunStatus>();
+  f.template operator()<ft::Body>();
+  f.template operator()<ft::NeighborState>();
+  f.template operator()<ft::Control>();
+}
+
+template <class T>
+ft::TopicQos qos_of() {
+  return ft::topic_qos(ft::TopicTraits<T>::id);
+}
+template <class T>
+std::string name_of() {
+  return std::string(ft::topic_name(ft::TopicTraits<T>::id));
+}
+
+// A sample whose key field (the IDL @key where the type has one, else a
+// field of its own) holds `key` and whose sequence field holds `seq`. On an
+// unkeyed topic samples of different `key` are one instance all the same.
+template <class T>
+T sample(std::uint64_t key, std::uint32_t seq);
+
+template <>
+inline ft::JoinRequest sample(std::uint64_t key, std::uint32_t seq) {
+  return {key, static_cast<std::int32_t>(seq), "host-" + std::to_string(key)};
+}
+template <>
+inline ft::Assignment sample(std::uint64_t key, std::uint32_t seq) {
+  return {key, static_cast<std::int32_t>(seq)};
+}
+template <>
+inline ft::RunConfig sample(std::uint64_t key, std::uint32_t seq) {
+  return {key, "scenario " + std::to_string(seq), "multi", static_cast<std::int32_t>(seq)};
+}
+template <>
+inline ft::RunStatus sample(std::uint64_t key, std::uint32_t seq) {
+  return {key, ft::RunPhase::Running, seq, "status " + std::to_string(seq)};
+}
+template <>
+inline ft::Body sample(std::uint64_t key, std::uint32_t seq) {
+  ft::Body b;
+  b.id = static_cast<std::int32_t>(key);
+  b.step = seq;
+  b.q = {double(key), double(seq), 0};
+  return b;
+}
+template <>
+inline ft::NeighborState sample(std::uint64_t key, std::uint32_t seq) {
+  return {static_cast<std::int32_t>(key), seq, {double(key), double(seq), 0}, {0, 0, 0}};
+}
+template <>
+inline ft::Control sample(std::uint64_t key, std::uint32_t seq) {
+  ft::Control c;
+  c.id = static_cast<std::int32_t>(key);
+  c.step = seq;
+  c.u = {double(seq), 0, 0};
+  return c;
+}
+
+// (key, seq) of a sample built by sample().
+inline std::pair<std::uint64_t, std::uint32_t> key_seq(const ft::JoinRequest& m) {
+  return {m.token, static_cast<std::uint32_t>(m.pid)};
+}
+inline std::pair<std::uint64_t, std::uint32_t> key_seq(const ft::Assignment& m) {
+  return {m.token, static_cast<std::uint32_t>(m.id)};
+}
+inline std::pair<std::uint64_t, std::uint32_t> key_seq(const ft::RunConfig& m) {
+  return {m.run_id, static_cast<std::uint32_t>(m.agents)};
+}
+inline std::pair<std::uint64_t, std::uint32_t> key_seq(const ft::RunStatus& m) { return {m.run_id, m.step}; }
+inline std::pair<std::uint64_t, std::uint32_t> key_seq(const ft::Body& m) {
+  return {static_cast<std::uint64_t>(m.id), m.step};
+}
+inline std::pair<std::uint64_t, std::uint32_t> key_seq(const ft::NeighborState& m) {
+  return {static_cast<std::uint64_t>(m.id), m.step};
+}
+inline std::pair<std::uint64_t, std::uint32_t> key_seq(const ft::Control& m) {
+  return {static_cast<std::uint64_t>(m.id), m.step};
+}
+
+template <class T>
+std::vector<std::pair<std::uint64_t, std::uint32_t>> key_seqs(const std::vector<T>& samples) {
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> out;
+  for (const T& s : samples) out.push_back(key_seq(s));
+  return out;
+}
+
+// ---- field-by-field equality, doubles bit for bit ------------------------------
+
+inline bool same(double a, double b) { return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b); }
+inline bool same(const ft::Vec3& a, const ft::Vec3& b) {
+  return same(a[0], b[0]) && same(a[1], b[1]) && same(a[2], b[2]);
+}
+inline bool equal(const ft::JoinRequest& a, const ft::JoinRequest& b) {
+  return a.token == b.token && a.pid == b.pid && a.host == b.host;
+}
+inline bool equal(const ft::Assignment& a, const ft::Assignment& b) { return a.token == b.token && a.id == b.id; }
+inline bool equal(const ft::RunConfig& a, const ft::RunConfig& b) {
+  return a.run_id == b.run_id && a.scenario_text == b.scenario_text && a.law == b.law && a.agents == b.agents;
+}
+inline bool equal(const ft::RunStatus& a, const ft::RunStatus& b) {
+  return a.run_id == b.run_id && a.phase == b.phase && a.step == b.step && a.reason == b.reason;
+}
+inline bool equal(const ft::Body& a, const ft::Body& b) {
+  return a.id == b.id && a.step == b.step && same(a.t, b.t) && same(a.q, b.q) && same(a.p, b.p) &&
+         same(a.target_q, b.target_q) && same(a.target_p, b.target_p) &&
+         a.expected_neighbours == b.expected_neighbours && a.alive == b.alive;
+}
+inline bool equal(const ft::NeighborState& a, const ft::NeighborState& b) {
+  return a.id == b.id && a.step == b.step && same(a.q, b.q) && same(a.p, b.p);
+}
+inline bool equal(const ft::Control& a, const ft::Control& b) {
+  const ft::StepLoad &x = a.load, &y = b.load;
+  return a.id == b.id && a.step == b.step && same(a.u, b.u) && a.neighbour_count == b.neighbour_count &&
+         a.neighbour_checksum == b.neighbour_checksum && x.state_rx_samples == y.state_rx_samples &&
+         x.state_rx_in_range == y.state_rx_in_range && x.rx_bytes == y.rx_bytes && x.tx_samples == y.tx_samples &&
+         x.tx_bytes == y.tx_bytes && x.discovery_events == y.discovery_events &&
+         x.rejected_samples == y.rejected_samples;
+}
+
+// A sample of each type with every field set to a value that tells a wrong
+// mapping apart: extremes, signs, -0.0, subnormals, non-ASCII and long strings.
+template <class T>
+T rich_sample();
+
+template <>
+inline ft::JoinRequest rich_sample() {
+  return {0xFEDCBA9876543210ull, -12345, "host-\xc3\xa4-\xce\xbb"};
+}
+template <>
+inline ft::Assignment rich_sample() {
+  return {0x8000000000000001ull, 119};
+}
+template <>
+inline ft::RunConfig rich_sample() {
+  return {0xAAAABBBBCCCCDDDDull, std::string(100000, 'x') + "end", "multi", -3};
+}
+template <>
+inline ft::RunStatus rich_sample() {
+  return {78, ft::RunPhase::Aborted, 4294967295u, "agent 17 missed the deadline: \xc3\xbc" "n\xc3\xaf" "code"};
+}
+template <>
+inline ft::Body rich_sample() {
+  return {17, 123456, 1.0 / 3.0, {1.5, -2.25, 1e-300}, {-0.0, 4.9e-324, -1.7976931348623157e308},
+          {10, 20, 30}, {0.1, 0.2, 0.3}, 9, 118};
+}
+template <>
+inline ft::NeighborState rich_sample() {
+  return {-9, 4294967295u, {1.0 / 7, -1.0 / 9, 1e-310}, {123456.789, -0.5, 2.0}};
+}
+template <>
+inline ft::Control rich_sample() {
+  return {12, 345, {-0.001, 0.002, 1.0 / 3}, 8, 0x9E3779B97F4A7C15ull, {11, 9, 0xFFFFFFFFFFull, 4, 1ull << 40, 2, 3}};
+}
+
+}  // namespace flocktrack::testing
