@@ -1,5 +1,6 @@
 # flocktrack::io — the edges: scenario files, CSV states, run output folders.
 add_library(flocktrack_io
+  src/read_file.cpp
   src/scenario.cpp
   src/state_csv.cpp
   src/json.cpp

@@ -3,10 +3,13 @@
 #include <google/protobuf/io/tokenizer.h>
 #include <google/protobuf/text_format.h>
 
+#include <algorithm>
 #include <cmath>
-#include <fstream>
+#include <cstdio>
+#include <numbers>
 #include <sstream>
 
+#include "flocktrack/io/read_file.hpp"
 #include "flocktrack/io/state_csv.hpp"
 #include "scenario.pb.h"
 
@@ -59,6 +62,62 @@ Vec vector_of(const proto::Vector& v, bool present, int dims, const std::string&
   return out;
 }
 
+// A scenario name names the default output folder (out/sim-<name>-<law>)
+// and is written into summary.json: plain ASCII only, so that it can neither
+// leave out/ ("/../x") nor hide (".x") nor carry invalid UTF-8.
+constexpr std::size_t kMaxNameLength = 64;
+
+bool is_name_character(char c) {
+  return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' || c == '.' ||
+         c == '-';
+}
+
+// `text` with every byte outside printable ASCII shown as \xNN (for messages).
+std::string printable(const std::string& text) {
+  std::string out;
+  for (const char c : text) {
+    const auto byte = static_cast<unsigned char>(c);
+    if (byte >= 0x20 && byte < 0x7f && c != '\\') {
+      out += c;
+    } else {
+      char hex[8];
+      std::snprintf(hex, sizeof hex, "\\x%02x", byte);
+      out += hex;
+    }
+  }
+  return out;
+}
+
+void check_name(const std::string& name) {
+  const bool ok = !name.empty() && name.size() <= kMaxNameLength && name.front() != '.' &&
+                  std::all_of(name.begin(), name.end(), is_name_character);
+  require(ok, "name must be 1 to " + std::to_string(kMaxNameLength) +
+                  " characters of A-Z a-z 0-9 _ . - not starting with '.' (it names the output folder), got \"" +
+                  printable(name.substr(0, 2 * kMaxNameLength)) + "\"");
+}
+
+// A replay CSV must lie inside the scenario file's folder: a relative path
+// with no '..', which after resolving symbolic links is still inside it.
+std::filesystem::path replay_path(const std::filesystem::path& base_dir, const std::string& csv) {
+  const std::filesystem::path relative(csv);
+  const std::string rule = "target.replay.csv must be a path inside the scenario file's folder";
+  if (relative.is_absolute() || relative.has_root_name() || relative.has_root_directory())
+    fail(rule + " (relative, not absolute), got \"" + printable(csv) + "\"");
+  for (const auto& part : relative)
+    if (part == "..") fail(rule + " (no '..'), got \"" + printable(csv) + "\"");
+  const std::filesystem::path path = base_dir / relative;
+  std::error_code ec;
+  const auto folder = std::filesystem::weakly_canonical(std::filesystem::absolute(base_dir.empty() ? "." : base_dir), ec);
+  const auto resolved = std::filesystem::weakly_canonical(std::filesystem::absolute(path), ec);
+  if (!ec) {
+    const auto [folder_end, unused] = std::mismatch(folder.begin(), folder.end(), resolved.begin(), resolved.end());
+    (void)unused;
+    if (folder_end != folder.end())
+      fail(rule + " (it resolves outside it through a symbolic link), got \"" + printable(csv) + "\"");
+  }
+  return path;
+}
+
 std::shared_ptr<const target::Motion> build_target(const proto::Scenario& s, int dims,
                                                    const std::filesystem::path& base_dir) {
   if (!s.has_target()) fail("target is required (one of sine, circle, line, waypoints, replay)");
@@ -100,7 +159,7 @@ std::shared_ptr<const target::Motion> build_target(const proto::Scenario& s, int
     case proto::Target::kReplay: {
       const auto& m = t.replay();
       if (!m.has_csv() || m.csv().empty()) fail("target.replay.csv is required");
-      const std::filesystem::path path = base_dir / m.csv();
+      const std::filesystem::path path = replay_path(base_dir, m.csv());
       try {
         return std::make_shared<target::Waypoints>(read_target_csv(path, dims));
       } catch (const std::exception& e) {
@@ -126,6 +185,7 @@ Scenario parse_scenario(const std::string& text, const std::filesystem::path& ba
   Scenario out;
   out.text = text;
   if (!s.has_name() || s.name().empty()) fail("name is required");
+  check_name(s.name());
   out.name = s.name();
 
   if (!s.has_dimensions()) fail("dimensions is required (2 or 3)");
@@ -134,7 +194,7 @@ Scenario parse_scenario(const std::string& text, const std::filesystem::path& ba
   out.dimensions = static_cast<int>(s.dimensions());
 
   if (!s.has_agents()) fail("agents is required");
-  require(s.agents() >= 1 && s.agents() <= 1000000, "agents must be >= 1 and <= 1000000, got " + std::to_string(s.agents()));
+  require(s.agents() >= 1, "agents must be >= 1, got " + std::to_string(s.agents()));
   out.agents = static_cast<int>(s.agents());
 
   if (!s.has_seed()) fail("seed is required");
@@ -151,7 +211,9 @@ Scenario parse_scenario(const std::string& text, const std::filesystem::path& ba
   out.duration = REQ(s, "", duration);
   require(out.duration > 0, "duration must be > 0, got " + num(out.duration));
   const double steps = std::round(out.duration / out.dt);
-  require(std::abs(steps * out.dt - out.duration) <= 1e-9 * out.duration && steps <= 1e9,
+  require(steps <= kMaxSteps, "duration / dt must be at most " + std::to_string(kMaxSteps) + " steps, got " +
+                                 num(steps) + " (duration=" + num(out.duration) + " dt=" + num(out.dt) + ")");
+  require(std::abs(steps * out.dt - out.duration) <= 1e-9 * out.duration,
           "duration must be a whole number of dt steps, got duration=" + num(out.duration) + " dt=" + num(out.dt));
   out.steps = static_cast<int>(steps);
 
@@ -210,17 +272,49 @@ Scenario parse_scenario(const std::string& text, const std::filesystem::path& ba
     out.gap_time = gt;
   }
 
+  check_run_size(static_cast<std::int64_t>(s.agents()), out.steps);
+  check_initial_density(out);
+
   if (target_loading == TargetLoading::Load) out.target = build_target(s, out.dimensions, base_dir);
   return out;
 }
 
+void check_run_size(std::int64_t agents, std::int64_t steps) {
+  require(agents >= 1 && agents <= kMaxAgents,
+          "agents must be >= 1 and <= " + std::to_string(kMaxAgents) + ", got " + std::to_string(agents));
+  require(steps >= 1 && steps <= kMaxSteps,
+          "steps must be >= 1 and <= " + std::to_string(kMaxSteps) + ", got " + std::to_string(steps));
+  require(static_cast<double>(agents) * static_cast<double>(steps) <= kMaxAgentSteps,
+          "agents x steps must be at most " + num(kMaxAgentSteps) + " (about 10 minutes of the engine), got " +
+              std::to_string(agents) + " x " + std::to_string(steps) + " = " +
+              num(static_cast<double>(agents) * static_cast<double>(steps)));
+}
+
+double initial_neighbours_per_agent(const Scenario& s) {
+  const double side = s.box_hi - s.box_lo, r = s.params.r;
+  const double ball = s.dimensions == 3 ? 4.0 / 3.0 * std::numbers::pi * r * r * r : std::numbers::pi * r * r;
+  const double box = s.dimensions == 3 ? side * side * side : side * side;
+  return (s.agents - 1) * std::min(1.0, ball / box);
+}
+
+void check_initial_density(const Scenario& s) {
+  const double k = initial_neighbours_per_agent(s);
+  require(k <= kMaxInitialNeighbours,
+          "agents=" + std::to_string(s.agents) + " in initial_box [" + num(s.box_lo) + ", " + num(s.box_hi) + "]^" +
+              std::to_string(s.dimensions) + " would start with about " + num(std::round(k)) +
+              " neighbours within r=" + num(s.params.r) + " per agent (at most " + num(kMaxInitialNeighbours) +
+              "; the reference scenarios have 3.7): widen initial_box or lower agents");
+}
+
 Scenario load_scenario_file(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) throw ScenarioError("cannot open scenario file '" + path.string() + "'");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
+  std::string text;
   try {
-    return parse_scenario(buffer.str(), path.parent_path());
+    text = read_file_capped(path, kMaxScenarioBytes, "scenario file");
+  } catch (const InputFileError& e) {
+    throw ScenarioError(e.what());
+  }
+  try {
+    return parse_scenario(text, path.parent_path());
   } catch (const ScenarioError& e) {
     throw ScenarioError("scenario '" + path.string() + "': " + e.what());
   }

@@ -3,9 +3,10 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstdio>
-#include <fstream>
 #include <memory>
 #include <sstream>
+
+#include "flocktrack/io/read_file.hpp"
 
 namespace flocktrack::io {
 namespace {
@@ -27,27 +28,42 @@ std::string joined(const std::vector<std::string>& v) {
   return s;
 }
 
+// Errors name the file, line and column but never echo the file's contents: a
+// scenario names its replay CSV, and its errors must not show a file's lines.
 double parse_number(const std::string& cell, const std::string& where) {
   // strtod, not stod: stod throws on underflow, so a subnormal value that
   // write_state_csv printed would not read back.
   char* end = nullptr;
   const double v = cell.empty() ? 0.0 : std::strtod(cell.c_str(), &end);
   const std::size_t used = cell.empty() ? 0 : static_cast<std::size_t>(end - cell.c_str());
-  if (used != cell.size() || cell.empty()) throw CsvError(where + ": '" + cell + "' is not a number");
-  if (!std::isfinite(v)) throw CsvError(where + ": value must be finite, got " + cell);
+  if (used != cell.size() || cell.empty()) throw CsvError(where + ": not a number");
+  if (!std::isfinite(v)) throw CsvError(where + ": value must be finite");
   return v;
 }
 
+// Where `header` first departs from `expected`, without its contents.
+std::string header_mismatch(const std::vector<std::string>& header, const std::vector<std::string>& expected) {
+  for (std::size_t c = 0; c < expected.size(); ++c)
+    if (c >= header.size() || header[c] != expected[c])
+      return "column " + std::to_string(c + 1) + " is not '" + expected[c] + "'";
+  return "it has " + std::to_string(header.size()) + " columns, not " + std::to_string(expected.size());
+}
+
 // Reads the header and rows of a numeric CSV whose header must equal `expected`.
-std::vector<std::vector<double>> read_numeric(const std::filesystem::path& path,
+std::vector<std::vector<double>> read_numeric(const std::filesystem::path& path, const std::string& what,
                                               const std::vector<std::string>& expected) {
-  std::ifstream in(path);
-  if (!in) throw CsvError("cannot open '" + path.string() + "'");
+  std::istringstream in;
+  try {
+    in.str(read_file_capped(path, kMaxCsvBytes, what));
+  } catch (const InputFileError& e) {
+    throw CsvError(e.what());
+  }
   std::string line;
   if (!std::getline(in, line)) throw CsvError("'" + path.string() + "' is empty");
   const auto header = split(line);
   if (header != expected)
-    throw CsvError("'" + path.string() + "': header must be '" + joined(expected) + "', got '" + joined(header) + "'");
+    throw CsvError("'" + path.string() + "': header must be '" + joined(expected) + "'; " +
+                   header_mismatch(header, expected));
   std::vector<std::vector<double>> rows;
   for (int number = 2; std::getline(in, line); ++number) {
     if (line.empty() || line == "\r") continue;
@@ -57,7 +73,8 @@ std::vector<std::vector<double>> read_numeric(const std::filesystem::path& path,
       throw CsvError(where + ": expected " + std::to_string(expected.size()) + " columns, got " +
                      std::to_string(cells.size()));
     std::vector<double> row;
-    for (const auto& c : cells) row.push_back(parse_number(c, where));
+    for (std::size_t c = 0; c < cells.size(); ++c)
+      row.push_back(parse_number(cells[c], where + ", column " + expected[c]));
     rows.push_back(std::move(row));
   }
   return rows;
@@ -70,7 +87,7 @@ std::vector<AgentState> read_state_csv(const std::filesystem::path& path, int di
   if (dimensions == 3) header.push_back("qz");
   header.insert(header.end(), {"px", "py"});
   if (dimensions == 3) header.push_back("pz");
-  const auto rows = read_numeric(path, header);
+  const auto rows = read_numeric(path, "state CSV", header);
   if (rows.empty()) throw CsvError("'" + path.string() + "' has no agents");
   std::vector<AgentState> agents(rows.size());
   std::vector<char> seen(rows.size(), 0);
@@ -108,7 +125,7 @@ std::vector<target::Waypoint> read_target_csv(const std::filesystem::path& path,
   std::vector<std::string> header = {"t", "qx", "qy"};
   if (dimensions == 3) header.push_back("qz");
   std::vector<target::Waypoint> points;
-  for (const auto& row : read_numeric(path, header)) {
+  for (const auto& row : read_numeric(path, "target CSV", header)) {
     target::Waypoint w;
     w.t = row[0];
     for (int d = 0; d < dimensions; ++d) w.q[d] = row[1 + d];

@@ -105,10 +105,10 @@ TEST(StateCsv, BadIds) {
 TEST(StateCsv, OtherErrors) {
   const auto dir = scratch_dir();
   const auto f = dir / "bad.csv";
-  EXPECT_HAS(csv_error(f, "id,x,y,px,py\n0,1,2,3,4\n"), "header must be 'id,qx,qy,px,py', got 'id,x,y,px,py'");
+  EXPECT_HAS(csv_error(f, "id,x,y,px,py\n0,1,2,3,4\n"), "header must be 'id,qx,qy,px,py'; column 2 is not 'qx'");
   EXPECT_HAS(csv_error(f, "id,qx,qy,px,py\n0,1,2,3,4\n1,1,2,3\n"), "line 3: expected 5 columns, got 4");
-  EXPECT_HAS(csv_error(f, "id,qx,qy,px,py\n0,1,abc,3,4\n"), "line 2: 'abc' is not a number");
-  EXPECT_HAS(csv_error(f, "id,qx,qy,px,py\n0,1,nan,3,4\n"), "value must be finite, got nan");
+  EXPECT_HAS(csv_error(f, "id,qx,qy,px,py\n0,1,abc,3,4\n"), "line 2, column qy: not a number");
+  EXPECT_HAS(csv_error(f, "id,qx,qy,px,py\n0,1,nan,3,4\n"), "line 2, column qy: value must be finite");
   EXPECT_HAS(csv_error(f, "id,qx,qy,px,py\n"), "has no agents");
   EXPECT_HAS(csv_error(f, ""), "is empty");
   EXPECT_HAS(csv_error(f, "id,qx,qy,px,py\n0,1,2,3,4\n", 3), "header must be 'id,qx,qy,qz,px,py,pz'");

@@ -74,7 +74,7 @@ TEST(SimCli, BadScenarioExits2WithTheMessage) {
       {"dt: 0.002", "dt: nan", "dt must be a finite number, got nan"},
       {"dt: 0.002", "dt: 0", "dt must be > 0, got 0"},
       {"radius: 24", "radius: -24", "obstacles[0].radius must be > 0, got -24"},
-      {"agents: 120", "agents: 0", "agents must be >= 1 and <= 1000000, got 0"},
+      {"agents: 120", "agents: 0", "agents must be >= 1, got 0"},
       {"dt: 0.002", "dt: 0.002\nwind: 3", "wind"},
   };
   int k = 0;

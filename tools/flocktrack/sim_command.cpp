@@ -61,7 +61,11 @@ SimSetup parse_sim_args(int argc, const char* const* argv, bool& help_shown) {
       throw io::UsageError("--agents " + std::to_string(s.scenario.agents) + " disagrees with the " +
                            std::to_string(s.initial.size()) + " agents of --initial " + *initial);
     s.scenario.agents = static_cast<int>(s.initial.size());
+    io::check_run_size(s.scenario.agents, s.scenario.steps);
   } else {
+    // --agents may ask for more than the scenario file could: the same bounds
+    io::check_run_size(s.scenario.agents, s.scenario.steps);
+    io::check_initial_density(s.scenario);
     s.initial = random_initial_state(s.scenario.agents, s.scenario.dimensions, s.scenario.seed, s.scenario.box_lo,
                                      s.scenario.box_hi);
   }
