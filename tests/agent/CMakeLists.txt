@@ -1,8 +1,8 @@
 # Unit tests of flocktrack::agent: discovery cells and the state exchange
-# (over an in-process transport, no DDS).
+# (over the in-process transport backend, no DDS).
 add_executable(agent_unit_tests
   cells_test.cpp
   state_exchange_test.cpp
 )
-target_link_libraries(agent_unit_tests PRIVATE flocktrack::agent GTest::gtest_main flocktrack::options)
+target_link_libraries(agent_unit_tests PRIVATE flocktrack::agent flocktrack::inprocess GTest::gtest_main flocktrack::options)
 gtest_discover_tests(agent_unit_tests PROPERTIES LABELS "unit" DISCOVERY_TIMEOUT 60)
