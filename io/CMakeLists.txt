@@ -1,6 +1,8 @@
 # flocktrack::io — the edges: scenario files, CSV states, run output folders.
 add_library(flocktrack_io
+  src/append_file.cpp
   src/read_file.cpp
+  src/record_file.cpp
   src/scenario.cpp
   src/state_csv.cpp
   src/json.cpp

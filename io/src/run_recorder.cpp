@@ -5,8 +5,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
+#include <memory>
 #include <stdexcept>
+#include <string>
 
 #include "flocktrack/io/state_csv.hpp"
 #include "record.pb.h"
@@ -14,10 +17,26 @@
 namespace flocktrack::io {
 namespace {
 
-std::unique_ptr<FILE, int (*)(FILE*)> open_for_writing(const std::filesystem::path& path) {
-  FILE* f = std::fopen(path.c_str(), "w");
-  if (f == nullptr) throw std::runtime_error("cannot write '" + path.string() + "'");
-  return {f, &std::fclose};
+// `dir`, created first (the members' initialisers open files in it).
+const std::filesystem::path& created_in(const std::filesystem::path& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw std::runtime_error("cannot create output folder '" + dir.string() + "': " + ec.message());
+  return dir;
+}
+
+// printf into the end of `out`.
+template <class... Args>
+void append_format(std::string& out, const char* format, Args... args) {
+  char buf[128];
+  const int n = std::snprintf(buf, sizeof buf, format, args...);
+  if (n > 0 && static_cast<std::size_t>(n) < sizeof buf) {
+    out.append(buf, static_cast<std::size_t>(n));
+  } else if (n > 0) {
+    std::string big(static_cast<std::size_t>(n) + 1, '\0');
+    std::snprintf(big.data(), big.size(), format, args...);
+    out.append(big.data(), static_cast<std::size_t>(n));
+  }
 }
 
 void add_vector(google::protobuf::RepeatedField<double>* out, const Vec& v, int dims) {
@@ -39,28 +58,35 @@ std::string obstacles_json(const Scenario& s) {
 
 }  // namespace
 
+JsonObject run_description(const Scenario& scenario, const std::string& law, const std::string& source,
+                           const std::string& dds) {
+  JsonObject j;
+  j.string("scenario", scenario.name).string("law", law).string("source", source);
+  if (!dds.empty()) j.string("dds", dds);
+  j.integer("agents", scenario.agents)
+      .integer("seed", static_cast<std::int64_t>(scenario.seed))
+      .integer("dimensions", scenario.dimensions)
+      .number("dt", scenario.dt)
+      .number("interaction_range", scenario.params.r)
+      .raw("obstacles", obstacles_json(scenario))
+      .raw("gap_time", scenario.gap_time ? JsonObject::format_number(*scenario.gap_time) : "null");
+  return j;
+}
+
 RunRecorder::RunRecorder(const std::filesystem::path& dir, const Scenario& scenario, Law law, RecorderOptions options)
     : dir_(dir),
       scenario_(scenario),
       law_(law),
       options_(std::move(options)),
-      metrics_(nullptr, &std::fclose),
-      snapshots_(nullptr, &std::fclose),
+      metrics_(created_in(dir) / "metrics.csv"),
+      snapshots_(dir / "snapshots.csv"),
+      record_(dir / "record.pb"),
       gap_(scenario.obstacles, scenario.dimensions, scenario.gap_time, scenario.agents) {
-  std::error_code ec;
-  std::filesystem::create_directories(dir_, ec);
-  if (ec) throw std::runtime_error("cannot create output folder '" + dir_.string() + "': " + ec.message());
-  metrics_ = open_for_writing(dir_ / "metrics.csv");
-  snapshots_ = open_for_writing(dir_ / "snapshots.csv");
-  record_.open(dir_ / "record.pb", std::ios::binary | std::ios::trunc);
-  if (!record_) throw std::runtime_error("cannot write '" + (dir_ / "record.pb").string() + "'");
-
   const bool three = scenario_.dimensions == 3;
-  std::fputs(three ? "t,com_x,com_y,com_z,target_x,target_y,target_z,err,min_pair_dist,components,"
-                     "min_obstacle_clearance\n"
-                   : "t,com_x,com_y,target_x,target_y,err,min_pair_dist,components,min_obstacle_clearance\n",
-             metrics_.get());
-  std::fputs(three ? "step,t,id,qx,qy,qz,px,py,pz\n" : "step,t,id,qx,qy,px,py\n", snapshots_.get());
+  metrics_.append(three ? "t,com_x,com_y,com_z,target_x,target_y,target_z,err,min_pair_dist,components,"
+                          "min_obstacle_clearance\n"
+                        : "t,com_x,com_y,target_x,target_y,err,min_pair_dist,components,min_obstacle_clearance\n");
+  snapshots_.append(three ? "step,t,id,qx,qy,qz,px,py,pz\n" : "step,t,id,qx,qy,px,py\n");
 
   proto::Frame frame;
   proto::RecordHeader* h = frame.mutable_header();
@@ -87,8 +113,7 @@ void RunRecorder::write_frame(const std::string& bytes) {
     coded.WriteVarint32(static_cast<std::uint32_t>(bytes.size()));
   }
   framed += bytes;
-  record_.write(framed.data(), static_cast<std::streamsize>(framed.size()));
-  record_.flush();  // a crash loses at most the frame being written
+  record_.append(framed);  // whole: a crash loses at most the frame being written
 }
 
 bool RunRecorder::is_snapshot_step(int step) const {
@@ -96,13 +121,14 @@ bool RunRecorder::is_snapshot_step(int step) const {
 }
 
 void RunRecorder::write_snapshot(int step, double t, std::span<const AgentState> agents) {
+  std::string rows;
   for (const AgentState& a : agents) {
-    std::fprintf(snapshots_.get(), "%d,%.17g,%d", step, t, a.id);
-    for (int d = 0; d < scenario_.dimensions; ++d) std::fprintf(snapshots_.get(), ",%.17g", a.q[d]);
-    for (int d = 0; d < scenario_.dimensions; ++d) std::fprintf(snapshots_.get(), ",%.17g", a.p[d]);
-    std::fputc('\n', snapshots_.get());
+    append_format(rows, "%d,%.17g,%d", step, t, a.id);
+    for (int d = 0; d < scenario_.dimensions; ++d) append_format(rows, ",%.17g", a.q[d]);
+    for (int d = 0; d < scenario_.dimensions; ++d) append_format(rows, ",%.17g", a.p[d]);
+    rows += '\n';
   }
-  std::fflush(snapshots_.get());
+  snapshots_.append(rows);
   last_snapshot_step_ = step;
 }
 
@@ -117,12 +143,12 @@ void RunRecorder::record_initial(std::span<const AgentState> agents, const Flock
 void RunRecorder::record_step(int step, double t, const FlockMetrics& m, const Vec& target_q,
                               std::span<const AgentState> agents, const StepExtras& extras) {
   const int dims = scenario_.dimensions;
-  FILE* f = metrics_.get();
-  std::fprintf(f, "%.17g", t);
-  for (int d = 0; d < dims; ++d) std::fprintf(f, ",%.17g", m.com[d]);
-  for (int d = 0; d < dims; ++d) std::fprintf(f, ",%.17g", target_q[d]);
-  std::fprintf(f, ",%.17g,%.17g,%d,%.17g\n", m.err, m.min_pair_dist, m.components, m.min_obstacle_clearance);
-  if (step % 256 == 0) std::fflush(f);
+  std::string row;
+  append_format(row, "%.17g", t);
+  for (int d = 0; d < dims; ++d) append_format(row, ",%.17g", m.com[d]);
+  for (int d = 0; d < dims; ++d) append_format(row, ",%.17g", target_q[d]);
+  append_format(row, ",%.17g,%.17g,%d,%.17g\n", m.err, m.min_pair_dist, m.components, m.min_obstacle_clearance);
+  metrics_.append(row);
 
   if (gap_.enabled()) {
     // The gap counter compares positions by id; dropped agents leave the span shorter.
@@ -184,8 +210,6 @@ JsonObject RunRecorder::finish(std::span<const AgentState> final_agents, bool co
                                double wall_s) {
   if (last_snapshot_step_ != steps_recorded_ && steps_recorded_ > 0)
     write_snapshot(steps_recorded_, steps_recorded_ * scenario_.dt, final_agents);
-  std::fflush(metrics_.get());
-  std::fflush(snapshots_.get());
   write_state_csv(dir_ / "final_state.csv", final_agents, scenario_.dimensions);
 
   // Error statistics over the last 30% of the steps taken (row 0, the
@@ -203,19 +227,8 @@ JsonObject RunRecorder::finish(std::span<const AgentState> final_agents, bool co
     if (t_[k] >= 1.0) min_pair_after_1s = std::min(min_pair_after_1s, min_pair_[k]);
   }
 
-  JsonObject j;
-  j.string("scenario", scenario_.name)
-      .string("law", std::string(law_name(law_)))
-      .string("source", options_.source);
-  if (!options_.dds.empty()) j.string("dds", options_.dds);
-  j.integer("agents", scenario_.agents)
-      .integer("seed", static_cast<std::int64_t>(scenario_.seed))
-      .integer("dimensions", scenario_.dimensions)
-      .number("dt", scenario_.dt)
-      .number("interaction_range", scenario_.params.r)
-      .raw("obstacles", obstacles_json(scenario_))
-      .raw("gap_time", scenario_.gap_time ? JsonObject::format_number(*scenario_.gap_time) : "null")
-      .boolean("completed", completed);
+  JsonObject j = run_description(scenario_, std::string(law_name(law_)), options_.source, options_.dds);
+  j.boolean("completed", completed);
   if (!reason.empty()) j.string("reason", reason);
   j.number("err_mean_last30", steps > 0 ? err_sum / tail : std::numeric_limits<double>::quiet_NaN())
       .number("err_max_last30", steps > 0 ? err_max : std::numeric_limits<double>::quiet_NaN())
@@ -229,8 +242,15 @@ JsonObject RunRecorder::finish(std::span<const AgentState> final_agents, bool co
       .number("wall_s", wall_s);
   j.merge(extras_);
   {
-    auto f = open_for_writing(dir_ / "summary.json");
-    std::fputs(j.dump().c_str(), f.get());
+    // Written aside, then renamed: a summary.json is always whole.
+    const auto path = dir_ / "summary.json", aside = dir_ / "summary.json.partial";
+    {
+      AppendFile f(aside);
+      f.append(j.dump());
+    }
+    std::error_code ec;
+    std::filesystem::rename(aside, path, ec);
+    if (ec) throw std::runtime_error("cannot write '" + path.string() + "': " + ec.message());
   }
 
   proto::Frame frame;

@@ -8,6 +8,7 @@ add_executable(io_unit_tests
   run_recorder_test.cpp
   read_file_test.cpp
   scenario_limits_test.cpp
+  record_file_test.cpp
 )
 target_link_libraries(io_unit_tests PRIVATE flocktrack::io flocktrack::proto GTest::gtest_main flocktrack::options)
 target_compile_definitions(io_unit_tests PRIVATE FLOCKTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

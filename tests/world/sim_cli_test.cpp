@@ -292,6 +292,41 @@ TEST(SimCli, RunawayStateStopsAtTheLastGoodStep) {
   EXPECT_EQ(rec.frames.back().end().steps(), 1u);
 }
 
+
+TEST(RecordCli, WholeTruncatedAndGarbage) {
+  // Issue 17.13: nothing read record.pb; an all-zero file must not pass.
+  const auto dir = scratch_dir();
+  ASSERT_EQ(run(dir, "sim --scenario " + quoted(tiny_path()) + " --out " + quoted(dir / "run")).exit_code, 0);
+  const Result whole = run(dir, "record " + quoted(dir / "run"));
+  EXPECT_EQ(whole.exit_code, 0) << whole.err;
+  EXPECT_HAS(whole.out, "record.pb: whole");
+  EXPECT_HAS(whole.out, "frames: 102 whole (100 steps, 0 dropped, end)");
+  EXPECT_HAS(whole.out, "steps:  1 .. 100");
+  EXPECT_HAS(whole.out, "end:    completed");
+  EXPECT_HAS(whole.out, "agents: 8 at the start, 8 alive at step 100");
+
+  const std::string bytes = read_text(dir / "run/record.pb");
+  const Record rec = read_record(bytes);
+  write_text(dir / "cut.pb", bytes.substr(0, (rec.frame_ends[40] + rec.frame_ends[41]) / 2));  // inside step 41
+  const Result cut = run(dir, "record " + quoted(dir / "cut.pb"));
+  EXPECT_EQ(cut.exit_code, 1) << cut.err;
+  EXPECT_HAS(cut.out, "truncated (frame 42 (byte " + std::to_string(rec.frame_ends[40]) + ") is cut");
+  EXPECT_HAS(cut.out, "stops after step 40");
+  EXPECT_HAS(cut.out, "end:    none: the record stops after step 40");
+  const Result json = run(dir, "record --json " + quoted(dir / "cut.pb"));
+  EXPECT_EQ(json.exit_code, 1);
+  EXPECT_HAS(json.out, "\"interaction_range\": 9,");
+  EXPECT_HAS(json.out, "\"completed\": false,");
+  EXPECT_HAS(json.out, "\"steps\": 40,");
+
+  write_text(dir / "zero.pb", std::string(1000, '\0'));
+  const Result zero = run(dir, "record " + quoted(dir / "zero.pb"));
+  EXPECT_EQ(zero.exit_code, 2);
+  EXPECT_HAS(zero.err, "is not a run record: frame 1 (byte 0): an empty frame");
+  EXPECT_EQ(run(dir, "record").exit_code, 2);
+  EXPECT_EQ(run(dir, "record --help").exit_code, 0);
+}
+
 }  // namespace
 }  // namespace flocktrack::world
 

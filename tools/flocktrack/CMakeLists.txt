@@ -1,4 +1,4 @@
-# The `flocktrack` CLI (sim, run, report).
+# The `flocktrack` CLI (sim, run, report, record).
 add_executable(flocktrack
   main.cpp
   progress.cpp
@@ -6,6 +6,7 @@ add_executable(flocktrack
   run_command.cpp
   process_memory.cpp
   report_command.cpp
+  record_command.cpp
 )
 target_link_libraries(flocktrack PRIVATE flocktrack::world flocktrack::agent flocktrack::io flocktrack::transport_select flocktrack::options)
 target_compile_definitions(flocktrack PRIVATE

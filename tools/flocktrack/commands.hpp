@@ -7,5 +7,6 @@ namespace flocktrack::cli {
 int sim_command(int argc, const char* const* argv);
 int run_command(int argc, const char* const* argv, const char* self_path);
 int report_command(int argc, const char* const* argv, const char* self_path);
+int record_command(int argc, const char* const* argv);
 
 }  // namespace flocktrack::cli

@@ -2,6 +2,7 @@
 //   flocktrack sim     in-process reference engine
 //   flocktrack run     world + N agent processes over DDS
 //   flocktrack report  figures from run folders
+//   flocktrack record  checks and summarises a run record (record.pb)
 #include <cstring>
 #include <iostream>
 #include <string>
@@ -17,7 +18,8 @@ const char* kUsage =
     "commands:\n"
     "  sim      run a scenario in the in-process reference engine\n"
     "  run      run a scenario as a world process and one process per agent over DDS\n"
-    "  report   draw the figures of one or more run folders\n\n"
+    "  report   draw the figures of one or more run folders\n"
+    "  record   check a run record (record.pb) and print a summary\n\n"
     "`flocktrack <command> --help` describes each command's options.\n";
 
 }  // namespace
@@ -31,6 +33,7 @@ int main(int argc, char** argv) {
   if (command == "sim") return flocktrack::cli::sim_command(argc - 2, argv + 2);
   if (command == "run") return flocktrack::cli::run_command(argc - 2, argv + 2, argv[0]);
   if (command == "report") return flocktrack::cli::report_command(argc - 2, argv + 2, argv[0]);
+  if (command == "record") return flocktrack::cli::record_command(argc - 2, argv + 2);
   std::cerr << "flocktrack: unknown command '" << command << "'\n\n" << kUsage;
   return 2;
 }

@@ -2,21 +2,22 @@
 // distributed world:
 //   metrics.csv      one row per step, %.17g
 //   snapshots.csv    every agent's state every `snapshot_every` steps
-//   record.pb        length-delimited protobuf frames, flushed frame by frame
+//   record.pb        length-delimited protobuf frames
 //   summary.json     written by finish()
 //   final_state.csv  written by finish()
+// Each step's rows and frame are written whole as it is recorded (one
+// write(2) per file, AppendFile), so after a crash every file is whole up to
+// the last recorded step: no lag, no torn line.
 #pragma once
 
-#include <cstdio>
 #include <filesystem>
-#include <fstream>
-#include <memory>
 #include <optional>
 #include <span>
 #include <string>
 #include <vector>
 
 #include "flocktrack/common/flock_metrics.hpp"
+#include "flocktrack/io/append_file.hpp"
 #include "flocktrack/io/json.hpp"
 #include "flocktrack/io/scenario.hpp"
 
@@ -34,6 +35,11 @@ struct StepExtras {
   int neighbour_misses = 0;
   double step_wall_s = 0.0;
 };
+
+// The first fields of summary.json: what was run (scenario, law, agents,
+// seed, dimensions, dt, interaction_range, obstacles, gap_time).
+JsonObject run_description(const Scenario& scenario, const std::string& law, const std::string& source,
+                           const std::string& dds);
 
 class RunRecorder {
  public:
@@ -68,9 +74,9 @@ class RunRecorder {
   const Scenario& scenario_;
   Law law_;
   RecorderOptions options_;
-  std::unique_ptr<FILE, int (*)(FILE*)> metrics_;
-  std::unique_ptr<FILE, int (*)(FILE*)> snapshots_;
-  std::ofstream record_;
+  AppendFile metrics_;
+  AppendFile snapshots_;
+  AppendFile record_;
   GapCounter gap_;
   std::vector<AgentState> previous_;  // positions one step back, for the gap counter
   std::vector<double> t_, err_, min_pair_;
