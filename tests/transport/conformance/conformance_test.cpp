@@ -1,0 +1,459 @@
+// One suite, every backend the build has: the in-process one always, Fast DDS
+// and Cyclone DDS when built. Each case checks a semantic the nodes rely on
+// through the neutral interface only, and for every Topic expects what
+// topic_qos() says at run time. On real DDS two (or three) participants share
+// one process on loopback (ParticipantConfig defaults), so a case waits for
+// matches and arrivals within bounds; on the in-process bus everything holds
+// at once, and the same case checks that it does without waiting.
+//
+// DDS domain: 74 + the vendor's place in built_backends() (74 Fast DDS, 75
+// Cyclone DDS in a build with both); no other test in tests/ uses 74..76, and
+// with the default 130 participants a domain must be below 83 (RTPS ports).
+// The cases of one vendor share its domain, so ctest runs them one at a time
+// (RESOURCE_LOCK in CMakeLists.txt).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdlib>
+#include <functional>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "flocktrack/inprocess/inprocess_participant.hpp"
+#include "flocktrack/transport/backend.hpp"
+#include "flocktrack/transport/participant.hpp"
+#include "flocktrack/transport/serialized_size.hpp"
+#include "topic_samples.hpp"
+
+namespace fi = flocktrack::inprocess;
+namespace ft = flocktrack::transport;
+using flocktrack::testing::for_each_topic;
+using flocktrack::testing::key_seqs;
+using flocktrack::testing::name_of;
+using flocktrack::testing::qos_of;
+using flocktrack::testing::sample;
+using KeySeq = std::pair<std::uint64_t, std::uint32_t>;
+using namespace std::chrono_literals;
+
+namespace {
+
+constexpr const char* kInProcess = "inprocess";
+
+std::vector<std::string> backends() {
+  std::vector<std::string> names{kInProcess};
+  for (const std::string& b : ft::built_backends()) names.push_back(b);
+  return names;
+}
+
+int dds_domain(const std::string& vendor) {
+  const auto built = ft::built_backends();
+  return 74 + static_cast<int>(std::find(built.begin(), built.end(), vendor) - built.begin());
+}
+
+// What a reader keeps of `arrivals` under keep-last depth (per key when keyed), sorted:
+// vendors hand out different instances in different orders.
+template <class T>
+std::vector<KeySeq> kept(const std::vector<KeySeq>& arrivals) {
+  const ft::TopicQos q = qos_of<T>();
+  std::map<std::uint64_t, int> later;
+  std::vector<KeySeq> out;
+  for (auto it = arrivals.rbegin(); it != arrivals.rend(); ++it)
+    if (later[q.keyed ? it->first : 0]++ < q.depth) out.push_back(*it);
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+std::vector<KeySeq> sorted(std::vector<KeySeq> v) {
+  std::sort(v.begin(), v.end());
+  return v;
+}
+
+// Rounds of samples: seq 1..per_key, keys 1..keys within each.
+std::vector<KeySeq> rounds(int keys, int per_key) {
+  std::vector<KeySeq> all;
+  for (int seq = 1; seq <= per_key; ++seq)
+    for (int key = 1; key <= keys; ++key) all.emplace_back(key, seq);
+  return all;
+}
+
+template <class T>
+void write_all(ft::Writer<T>& w, const std::vector<KeySeq>& samples) {
+  for (const auto& [key, seq] : samples) w.write(sample<T>(key, seq));
+}
+
+class Conformance : public ::testing::TestWithParam<std::string> {
+ protected:
+  bool dds() const { return GetParam() != kInProcess; }
+
+  std::unique_ptr<ft::Participant> make(const std::string& name) {
+    ft::ParticipantConfig config;  // defaults: loopback only, no multicast
+    config.name = "conformance-" + name;
+    if (!dds()) return fi::create_inprocess_participant(bus_, config);
+    config.domain_id = dds_domain(GetParam());
+    return ft::create_participant(GetParam(), config);
+  }
+
+  // In process `done` must hold at once; on DDS it may take up to `timeout`.
+  bool eventually(const std::function<bool()>& done, std::chrono::milliseconds timeout = 10s) const {
+    if (!dds()) return done();
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    while (!done()) {
+      if (std::chrono::steady_clock::now() >= deadline) return done();
+      std::this_thread::sleep_for(5ms);
+    }
+    return true;
+  }
+
+  // Time for what should not arrive to arrive all the same (DDS only).
+  void settle() const {
+    if (dds()) std::this_thread::sleep_for(300ms);
+  }
+
+  template <class T>
+  bool matched(ft::Writer<T>& w, int readers) const {
+    return eventually([&] { return w.matched_readers() == readers; });
+  }
+  template <class T>
+  bool matched(ft::Reader<T>& r, int writers) const {
+    return eventually([&] { return r.matched_writers() == writers; });
+  }
+
+  // Takes until `count` samples arrived, then settles and takes what else comes.
+  template <class T>
+  std::vector<T> take(ft::Participant& p, ft::Reader<T>& r, std::size_t count) const {
+    std::vector<T> got;
+    eventually([&] {
+      p.wait_for_data(dds() ? 10ms : 0ms);
+      r.take(got);
+      return got.size() >= count;
+    });
+    settle();
+    r.take(got);
+    return got;
+  }
+
+  // Waits until a reader, which the caller does not take from, has received
+  // what `probe` (a reader of the same participant and partitions) shows.
+  template <class T>
+  bool arrived(ft::Participant& p, ft::Reader<T>& probe, std::size_t count) const {
+    return take(p, probe, count).size() >= count;
+  }
+
+  fi::Bus bus_;
+};
+
+TEST_P(Conformance, VendorIsTheBackend) {
+  auto a = make("a");
+  EXPECT_EQ(a->vendor(), GetParam());
+}
+
+TEST_P(Conformance, EveryTopicRoundTripsFieldByField) {
+  auto a = make("a"), b = make("b");
+  for_each_topic([&]<class T>() {
+    auto w = a->create_writer<T>();
+    auto r = b->create_reader<T>();
+    ASSERT_TRUE(matched(*w, 1) && matched(*r, 1)) << name_of<T>();
+    const T sent = flocktrack::testing::rich_sample<T>();
+    w->write(sent);
+    const auto got = take(*b, *r, 1);
+    ASSERT_EQ(got.size(), 1u) << name_of<T>();
+    EXPECT_TRUE(flocktrack::testing::equal(got[0], sent)) << name_of<T>();
+  });
+}
+
+TEST_P(Conformance, ReadersOfTheWritersOwnParticipantReceiveToo) {
+  auto a = make("a"), b = make("b");
+  auto w = a->create_writer<ft::NeighborState>();
+  auto own = a->create_reader<ft::NeighborState>();
+  auto other = b->create_reader<ft::NeighborState>();
+  ASSERT_TRUE(matched(*w, 2) && matched(*own, 1) && matched(*other, 1));
+  w->write(sample<ft::NeighborState>(1, 1));
+  EXPECT_EQ(take(*a, *own, 1).size(), 1u);
+  EXPECT_EQ(take(*b, *other, 1).size(), 1u);
+}
+
+TEST_P(Conformance, PartitionsFilterAndEmptyIsTheDefaultPartition) {
+  auto a = make("a"), b = make("b");
+  auto w = a->create_writer<ft::NeighborState>({"c1"});
+  auto r1 = b->create_reader<ft::NeighborState>({"c1"});
+  auto r012 = b->create_reader<ft::NeighborState>({"c0", "c1", "c2"});
+  auto r2 = b->create_reader<ft::NeighborState>({"c2"});
+  auto rdefault = b->create_reader<ft::NeighborState>();
+  auto wdefault = a->create_writer<ft::NeighborState>();
+  ASSERT_TRUE(matched(*w, 2) && matched(*r1, 1) && matched(*r012, 1));
+  ASSERT_TRUE(matched(*wdefault, 1) && matched(*rdefault, 1));
+  settle();
+  EXPECT_EQ(w->matched_readers(), 2);
+  EXPECT_EQ(r2->matched_writers(), 0);
+  EXPECT_EQ(rdefault->matched_writers(), 1);
+  w->write(sample<ft::NeighborState>(1, 1));
+  wdefault->write(sample<ft::NeighborState>(2, 1));
+  EXPECT_EQ(key_seqs(take(*b, *r1, 1)), (std::vector<KeySeq>{{1, 1}}));
+  EXPECT_EQ(key_seqs(take(*b, *r012, 1)), (std::vector<KeySeq>{{1, 1}}));
+  EXPECT_EQ(key_seqs(take(*b, *rdefault, 1)), (std::vector<KeySeq>{{2, 1}}));
+  std::vector<ft::NeighborState> none;
+  r2->take(none);
+  EXPECT_TRUE(none.empty());
+}
+
+TEST_P(Conformance, SubtopicsAreSeparateTopics) {
+  auto a = make("a"), b = make("b");
+  auto w = a->create_writer<ft::NeighborState>({}, "r0_0");
+  auto same = b->create_reader<ft::NeighborState>({}, "r0_0");
+  auto other = b->create_reader<ft::NeighborState>({}, "r1_0");
+  auto base = b->create_reader<ft::NeighborState>();
+  ASSERT_TRUE(matched(*w, 1) && matched(*same, 1));
+  settle();
+  EXPECT_EQ(w->matched_readers(), 1);
+  EXPECT_EQ(other->matched_writers(), 0);
+  EXPECT_EQ(base->matched_writers(), 0);
+  w->write(sample<ft::NeighborState>(1, 1));
+  EXPECT_EQ(take(*b, *same, 1).size(), 1u);
+  std::vector<ft::NeighborState> none;
+  other->take(none);
+  base->take(none);
+  EXPECT_TRUE(none.empty());
+}
+
+TEST_P(Conformance, AReaderKeepsTheLastDepthSamplesPerInstanceForEveryTopic) {
+  auto a = make("a"), b = make("b");
+  for_each_topic([&]<class T>() {
+    auto w = a->create_writer<T>();
+    auto r = b->create_reader<T>();
+    auto probe = b->create_reader<T>();
+    ASSERT_TRUE(matched(*w, 2) && matched(*r, 1) && matched(*probe, 1)) << name_of<T>();
+    const auto written = rounds(3, qos_of<T>().depth + 2);
+    write_all(*w, written);
+    ASSERT_TRUE(arrived(*b, *probe, kept<T>(written).size())) << name_of<T>();
+    std::vector<T> got;
+    r->take(got);
+    EXPECT_EQ(sorted(key_seqs(got)), kept<T>(written)) << name_of<T>();
+  });
+}
+
+TEST_P(Conformance, ALateReaderGetsTheHistoryOnlyOnTransientLocalTopics) {
+  auto a = make("a"), b = make("b");
+  for_each_topic([&]<class T>() {
+    const ft::TopicQos q = qos_of<T>();
+    if (dds() && q.transient_local && !q.reliable) {
+      std::cout << name_of<T>() << ": best-effort transient-local history is not checked on DDS\n";
+      return;
+    }
+    auto w = a->create_writer<T>();
+    const auto written = rounds(3, q.depth + 2);
+    write_all(*w, written);
+    auto late = b->create_reader<T>();
+    ASSERT_TRUE(matched(*late, 1)) << name_of<T>();
+    const auto want = q.transient_local ? kept<T>(written) : std::vector<KeySeq>{};
+    EXPECT_EQ(sorted(key_seqs(take(*b, *late, want.size()))), want) << name_of<T>();
+    w->write(sample<T>(9, 100));  // and then what is written live
+    EXPECT_EQ(key_seqs(take(*b, *late, 1)), (std::vector<KeySeq>{{9, 100}})) << name_of<T>();
+  });
+}
+
+// What the state exchange relies on when an agent changes region: the old
+// writer goes, and what its readers received and did not take yet stays.
+TEST_P(Conformance, ADestroyedWriterTakesItsHistoryButNotWhatReadersHold) {
+  auto a = make("a"), b = make("b");
+  for_each_topic([&]<class T>() {
+    auto w = a->create_writer<T>();
+    auto early = b->create_reader<T>();
+    auto probe = b->create_reader<T>();
+    ASSERT_TRUE(matched(*w, 2) && matched(*early, 1) && matched(*probe, 1)) << name_of<T>();
+    w->write(sample<T>(1, 1));
+    ASSERT_TRUE(arrived(*b, *probe, 1)) << name_of<T>();
+    w.reset();
+    ASSERT_TRUE(matched(*early, 0)) << name_of<T>();
+    auto late = b->create_reader<T>();
+    settle();
+    std::vector<T> got;
+    late->take(got);
+    EXPECT_TRUE(got.empty()) << name_of<T>();
+    early->take(got);
+    EXPECT_EQ(key_seqs(got), (std::vector<KeySeq>{{1, 1}})) << name_of<T>();
+  });
+}
+
+// A reader that moves into a writer's partition gets its history (the
+// lock-step barrier relies on it for a neighbour matched late), and never a
+// sample twice from the same writer. Keyed topics only: on an unkeyed one
+// the two writers' samples are one instance, which keep-last lets hold one.
+TEST_P(Conformance, AReaderMovingPartitionsGetsEachWritersHistoryOnce) {
+  auto a = make("a"), b = make("b");
+  for_each_topic([&]<class T>() {
+    const ft::TopicQos q = qos_of<T>();
+    if (!q.keyed || (dds() && q.transient_local && !q.reliable)) return;
+    const bool tl = q.transient_local;
+    auto w1 = a->create_writer<T>({"c1"});
+    auto w2 = a->create_writer<T>({"c2"});
+    auto r = b->create_reader<T>({"c1"});
+    auto probe = b->create_reader<T>({"c1"});
+    ASSERT_TRUE(matched(*w1, 2) && matched(*r, 1) && matched(*probe, 1)) << name_of<T>();
+    w1->write(sample<T>(1, 1));
+    w2->write(sample<T>(2, 1));
+    ASSERT_TRUE(arrived(*b, *probe, 1)) << name_of<T>();
+
+    r->set_partitions({"c2"});
+    ASSERT_TRUE(matched(*r, 1) && matched(*w1, 1)) << name_of<T>();
+    // c1's sample, received before the move, and c2's history.
+    const auto want = tl ? std::vector<KeySeq>{{1, 1}, {2, 1}} : std::vector<KeySeq>{{1, 1}};
+    EXPECT_EQ(sorted(key_seqs(take(*b, *r, want.size()))), want) << name_of<T>();
+
+    w1->write(sample<T>(1, 2));  // not heard in c2
+    w2->write(sample<T>(2, 2));
+    EXPECT_EQ(key_seqs(take(*b, *r, 1)), (std::vector<KeySeq>{{2, 2}})) << name_of<T>();
+
+    // Back into c1 too: of w1's history only what this reader has not had.
+    r->set_partitions({"c1", "c2"});
+    ASSERT_TRUE(matched(*r, 2)) << name_of<T>();
+    const auto replayed = tl ? std::vector<KeySeq>{{1, 2}} : std::vector<KeySeq>{};
+    EXPECT_EQ(key_seqs(take(*b, *r, replayed.size())), replayed) << name_of<T>();
+  });
+}
+
+TEST_P(Conformance, AWriterMovingPartitionsReachesItsNewReadersOnly) {
+  auto a = make("a"), b = make("b");
+  for_each_topic([&]<class T>() {
+    auto w = a->create_writer<T>({"a1"});
+    auto r1 = b->create_reader<T>({"a1"});
+    auto r2 = b->create_reader<T>({"a2"});
+    ASSERT_TRUE(matched(*w, 1) && matched(*r1, 1)) << name_of<T>();
+    w->write(sample<T>(1, 1));
+    std::vector<T> got1 = take(*b, *r1, 1);
+    w->set_partitions({"a2"});
+    ASSERT_TRUE(matched(*w, 1) && matched(*r2, 1) && matched(*r1, 0)) << name_of<T>();
+    w->write(sample<T>(1, 2));
+    const auto got2 = key_seqs(take(*b, *r2, 1));
+    ASSERT_FALSE(got2.empty()) << name_of<T>();
+    EXPECT_EQ(got2.back(), (KeySeq{1, 2})) << name_of<T>();
+    r1->take(got1);
+    EXPECT_EQ(key_seqs(got1), (std::vector<KeySeq>{{1, 1}})) << name_of<T>();
+  });
+}
+
+// DDS's live partition change keeps the writer, and with it its history.
+TEST_P(Conformance, AWriterMovingPartitionsKeepsItsHistoryForItsNewReaders) {
+  if (GetParam() == "cyclonedds")
+    GTEST_SKIP() << "Cyclone DDS 0.10 cannot change a live publisher's partitions: the backend recreates the "
+                    "writer, whose history starts empty (transport/cyclonedds)";
+  if (const char* t = std::getenv("FLOCKTRACK_FASTDDS_TUNING");
+      GetParam() == "fastdds" && t != nullptr && std::string(t).find("recreate=1") != std::string::npos)
+    GTEST_SKIP() << "FLOCKTRACK_FASTDDS_TUNING recreate=1 recreates the writer on a partition change";
+  auto a = make("a"), b = make("b");
+  int checked = 0;
+  for_each_topic([&]<class T>() {
+    if (!(qos_of<T>().transient_local && qos_of<T>().reliable)) return;
+    ++checked;
+    auto w = a->create_writer<T>({"a1"});
+    auto r2 = b->create_reader<T>({"a2"});
+    w->write(sample<T>(1, 1));
+    w->set_partitions({"a2"});
+    ASSERT_TRUE(matched(*r2, 1)) << name_of<T>();
+    EXPECT_EQ(key_seqs(take(*b, *r2, 1)), (std::vector<KeySeq>{{1, 1}})) << name_of<T>();
+  });
+  if (checked == 0) GTEST_SKIP() << "no reliable transient-local topic in topics.hpp";
+}
+
+TEST_P(Conformance, MatchesAreCountedAndEachIsOneDiscoveryEventPerSide) {
+  auto a = make("a"), b = make("b");
+  auto events = [](const ft::Participant& p) { return p.counters().snapshot().discovery_events; };
+  auto w = a->create_writer<ft::Control>();
+  auto r1 = b->create_reader<ft::Control>();
+  ASSERT_TRUE(matched(*w, 1) && matched(*r1, 1));
+  ASSERT_TRUE(eventually([&] { return events(*a) >= 1 && events(*b) >= 1; }));
+  settle();
+  EXPECT_EQ(events(*a), 1u);
+  EXPECT_EQ(events(*b), 1u);
+  auto r2 = b->create_reader<ft::Control>();
+  ASSERT_TRUE(matched(*w, 2) && matched(*r2, 1));
+  ASSERT_TRUE(eventually([&] { return events(*a) >= 2 && events(*b) >= 2; }));
+  r1.reset();  // the writer's side sees the unmatch
+  ASSERT_TRUE(matched(*w, 1));
+  ASSERT_TRUE(eventually([&] { return events(*a) >= 3; }));
+  settle();
+  EXPECT_EQ(events(*a), 3u);
+}
+
+TEST_P(Conformance, CountersCountSamplesBytesAndPartitionChanges) {
+  auto a = make("a"), b = make("b");
+  auto w = a->create_writer<ft::Control>();
+  auto r = b->create_reader<ft::Control>();
+  ASSERT_TRUE(matched(*w, 1) && matched(*r, 1));
+  const auto before_a = a->counters().snapshot(), before_b = b->counters().snapshot();
+  std::uint64_t bytes = 0;
+  for (int id = 0; id < 3; ++id) {  // three keys: no depth can drop one
+    const ft::Control c = sample<ft::Control>(id, 1);
+    bytes += ft::serialized_size(c);
+    w->write(c);
+  }
+  ASSERT_EQ(take(*b, *r, 3).size(), 3u);
+  const auto da = a->counters().snapshot() - before_a, db = b->counters().snapshot() - before_b;
+  EXPECT_EQ(da[ft::Topic::Control].samples_sent, 3u);
+  EXPECT_EQ(da[ft::Topic::Control].bytes_sent, bytes);
+  EXPECT_EQ(db[ft::Topic::Control].samples_received, 3u);
+  EXPECT_EQ(db[ft::Topic::Control].bytes_received, bytes);
+  EXPECT_EQ(da.total().samples_received, 0u);
+  EXPECT_EQ(db.total().samples_sent, 0u);
+  w->set_partitions({"p"});
+  r->set_partitions({"p"});
+  r->set_partitions({"p", "q"});
+  EXPECT_EQ(a->counters().snapshot().partition_changes, 1u);
+  EXPECT_EQ(b->counters().snapshot().partition_changes, 2u);
+}
+
+TEST_P(Conformance, ADeliveryWakesTheReadersParticipant) {
+  auto a = make("a"), b = make("b");
+  auto w = a->create_writer<ft::RunStatus>();
+  auto r = b->create_reader<ft::RunStatus>();
+  ASSERT_TRUE(matched(*w, 1) && matched(*r, 1));
+  if (!dds()) {
+    EXPECT_FALSE(b->wait_for_data(0ms));  // DDS may wake spuriously (the interface allows it)
+  }
+  for (int i = 0; i < 100 && b->wait_for_data(0ms); ++i) {
+  }  // consume what discovery may have signalled
+  w->write(sample<ft::RunStatus>(1, 1));
+  EXPECT_TRUE(b->wait_for_data(10s));
+  std::vector<ft::RunStatus> got;
+  EXPECT_EQ(r->take(got), 1u);
+}
+
+TEST_P(Conformance, FiftyInstancesOfEveryKeyedTopicAreKept) {
+  auto a = make("a"), b = make("b");
+  for_each_topic([&]<class T>() {
+    const ft::TopicQos q = qos_of<T>();
+    if (!q.keyed) return;
+    auto w = a->create_writer<T>();
+    auto live = b->create_reader<T>();
+    ASSERT_TRUE(matched(*w, 1) && matched(*live, 1)) << name_of<T>();
+    const auto written = rounds(50, 1);
+    write_all(*w, written);
+    EXPECT_EQ(sorted(key_seqs(take(*b, *live, 50))), written) << name_of<T>();
+    if (!q.transient_local || (dds() && !q.reliable)) return;
+    auto late = b->create_reader<T>();
+    EXPECT_EQ(sorted(key_seqs(take(*b, *late, 50))), written) << name_of<T>();
+  });
+}
+
+TEST_P(Conformance, BestEffortTopicsLoseWhatTheLossModelSaysAndReliableOnesNothing) {
+  if (dds()) GTEST_SKIP() << "a DDS vendor cannot be told which samples to lose";
+  bus_.set_loss(fi::LossModel{0.0, 1, [](const fi::DeliveryInfo& d) { return d.sample_index % 2 == 0; }});
+  auto a = make("a"), b = make("b");
+  for_each_topic([&]<class T>() {
+    auto w = a->create_writer<T>();
+    auto r = b->create_reader<T>();
+    const auto written = rounds(4, 1);  // four keys, indices 0..3
+    write_all(*w, written);
+    const auto want = qos_of<T>().reliable ? kept<T>(written) : kept<T>({{2, 1}, {4, 1}});
+    EXPECT_EQ(sorted(key_seqs(take(*b, *r, want.size()))), want) << name_of<T>();
+  });
+}
+
+INSTANTIATE_TEST_SUITE_P(Backends, Conformance, ::testing::ValuesIn(backends()),
+                         [](const ::testing::TestParamInfo<std::string>& info) { return info.param; });
+
+}  // namespace
