@@ -195,6 +195,70 @@ class ReportSynthetic(unittest.TestCase):
         self.assertIn("metrics.csv", r.stderr)
         self.assertIn("err", r.stderr)
 
+    def test_invalid_utf8_summary_is_a_clear_exit_2(self):
+        # Issue 17.14: a traceback and exit 1 before.
+        bad = os.path.join(self.tmp.name, "bad_utf8")
+        write_run(bad, "single", gap_time=None)
+        path = os.path.join(bad, "summary.json")
+        with open(path, "rb") as fh:
+            raw = fh.read()
+        with open(path, "wb") as fh:
+            fh.write(raw.replace(b'"synthetic"', b'"synth\xffetic"', 1))
+        r = run_report(bad, "--out", os.path.join(self.tmp.name, "out_utf8"))
+        self.assertEqual(r.returncode, 2, r.stderr)
+        self.assertIn("summary.json: not valid UTF-8", r.stderr)
+        self.assertNotIn("Traceback", r.stderr)
+
+    def test_invalid_utf8_csv_is_a_clear_exit_2(self):
+        bad = os.path.join(self.tmp.name, "bad_utf8_csv")
+        write_run(bad, "single", gap_time=None)
+        with open(os.path.join(bad, "metrics.csv"), "ab") as fh:
+            fh.write(b"\xfe\n")
+        r = run_report(bad, "--out", os.path.join(self.tmp.name, "out_utf8_csv"))
+        self.assertEqual(r.returncode, 2, r.stderr)
+        self.assertIn("metrics.csv: not valid UTF-8", r.stderr)
+        self.assertNotIn("Traceback", r.stderr)
+
+    def test_an_unforeseen_bad_value_is_a_clear_exit_2(self):
+        bad = os.path.join(self.tmp.name, "bad_range")
+        write_run(bad, "single", gap_time=None)
+        path = os.path.join(bad, "summary.json")
+        with open(path) as fh:
+            summary = json.load(fh)
+        summary["interaction_range"] = "far"
+        with open(path, "w") as fh:
+            json.dump(summary, fh)
+        r = run_report(bad, "--out", os.path.join(self.tmp.name, "out_range"))
+        self.assertEqual(r.returncode, 2, r.stderr)
+        self.assertIn("error: cannot report on this input", r.stderr)
+        self.assertNotIn("Traceback", r.stderr)
+
+    def test_crashed_run_says_where_it_stops(self):
+        # Issue 17.13: completed false, metrics.csv and snapshots.csv ending early in a cut line.
+        crashed = os.path.join(self.tmp.name, "crashed")
+        write_run(crashed, "multi", gap_time=None)
+        path = os.path.join(crashed, "summary.json")
+        with open(path) as fh:
+            summary = json.load(fh)
+        summary.update(completed=False, reason="world died", steps=12)
+        with open(path, "w") as fh:
+            json.dump(summary, fh)
+        for name, keep in (("metrics.csv", 14), ("snapshots.csv", 1 + 3 * AGENTS)):
+            p = os.path.join(crashed, name)
+            with open(p) as fh:
+                lines = fh.read().splitlines(keepends=True)
+            with open(p, "w") as fh:
+                fh.write("".join(lines[:keep]) + lines[keep][:7])  # a cut last line
+        out = os.path.join(self.tmp.name, "out_crashed")
+        r = run_report(crashed, "--out", out)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("metrics.csv: the last line is cut", r.stderr)
+        self.assertIn("incomplete run (completed: false): world died; metrics.csv stops at t = 0.12 s (step 12)",
+                      r.stderr)
+        with open(os.path.join(out, "report.md")) as fh:
+            self.assertIn("incomplete run (completed: false): world died", fh.read())
+        self.assertEqual(png_size(os.path.join(out, "error_synthetic.png")), ERROR_PNG)
+
 
 if __name__ == "__main__":
     unittest.main()

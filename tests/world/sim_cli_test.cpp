@@ -327,6 +327,30 @@ TEST(RecordCli, WholeTruncatedAndGarbage) {
   EXPECT_EQ(run(dir, "record --help").exit_code, 0);
 }
 
+
+TEST(ReportCli, ACrashedRunsFolderWithoutSummaryIsReportedWhereItStops) {
+  // Issue 17.13: a world killed mid-run leaves no summary.json and cut files;
+  // `flocktrack report` refused the folder. It reads the run from record.pb.
+  const auto dir = scratch_dir();
+  const auto run_dir = dir / "run";
+  ASSERT_EQ(run(dir, "sim --scenario " + quoted(tiny_path()) + " --snapshot-every 10 --out " + quoted(run_dir)).exit_code, 0);
+  std::filesystem::remove(run_dir / "summary.json");
+  const std::string bytes = read_text(run_dir / "record.pb");
+  const Record rec = read_record(bytes);
+  write_text(run_dir / "record.pb", bytes.substr(0, rec.frame_ends[60] + 3));  // step 60 whole, then a cut frame
+  const std::string metrics = read_text(run_dir / "metrics.csv");
+  std::size_t end = 0;
+  for (int line = 0; line <= 60; ++line) end = metrics.find('\n', end) + 1;
+  write_text(run_dir / "metrics.csv", metrics.substr(0, end + 10));  // header, steps 1..60, a cut line
+  const Result r = run(dir, "report " + quoted(run_dir) + " --out " + quoted(dir / "report"));
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_HAS(r.err, "no summary.json (a crashed run?): the run is read from record.pb");
+  EXPECT_HAS(r.err, "metrics.csv: the last line is cut");
+  EXPECT_HAS(r.err, "stops after step 60; metrics.csv stops at t = 0.12 s (step 60)");
+  EXPECT_TRUE(std::filesystem::exists(dir / "report/error_tiny.png"));
+  EXPECT_HAS(read_text(dir / "report/report.md"), "incomplete run (completed: false)");
+}
+
 }  // namespace
 }  // namespace flocktrack::world
 

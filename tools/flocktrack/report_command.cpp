@@ -1,5 +1,7 @@
 // `flocktrack report`: runs the report script (Python + Debian's matplotlib)
-// with the same arguments.
+// with the same arguments. FLOCKTRACK_BIN tells the script this binary, whose
+// `flocktrack record --json` reads a crashed run's record.pb.
+#include <stdlib.h>
 #include <unistd.h>
 
 #include <filesystem>
@@ -32,6 +34,9 @@ int report_command(int argc, const char* const* argv, const char*) {
     std::cerr << "flocktrack report: report script not found at " << script << "\n";
     return 2;
   }
+  std::error_code ec;
+  const auto self = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec) setenv("FLOCKTRACK_BIN", self.c_str(), 1);
   const char* python = "/usr/bin/python3";  // Debian's, which has python3-matplotlib
   std::vector<std::string> args = {python, script.string()};
   for (int i = 0; i < argc; ++i) args.emplace_back(argv[i]);

@@ -10,8 +10,13 @@ Reads run folders written by `flocktrack sim` or the distributed world
                             (only with --load)
   report.md                 the list of figures and a table of each run's summary
 
+A crashed run's folder is reported too, saying where it stops: its
+summary.json says completed: false, or it has none and the summary is taken
+from record.pb (through `flocktrack record --json`, $FLOCKTRACK_BIN); a
+last line cut by the crash is left out.
+
 Exit codes: 0 success, 1 output not writable, 2 bad input (missing file,
-column or key; unreadable number), 3 matplotlib/numpy not importable.
+column or key; unreadable number; not UTF-8), 3 matplotlib/numpy not importable.
 """
 
 import argparse
@@ -20,6 +25,7 @@ import json
 import math
 import os
 import re
+import subprocess
 import sys
 
 DEBIAN_PYTHON = "/usr/bin/python3"
@@ -94,27 +100,44 @@ def law_rank(law):
     return LAW_ORDER.index(law) if law in LAW_ORDER else len(LAW_ORDER)
 
 
+def read_text(path):
+    """The file's text; InputError if it is missing or not UTF-8."""
+    if not os.path.isfile(path):
+        raise InputError(f"missing file {path}")
+    with open(path, "rb") as fh:
+        raw = fh.read()
+    try:
+        return raw.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise InputError(f"{path}: not valid UTF-8 (byte {exc.start}: {raw[exc.start:exc.start + 1]!r})") from None
+
+
+def whole_lines(path, text):
+    """The lines of `text`; a last line without its newline (cut by a crash) is left out."""
+    lines = text.split("\n")
+    if lines[-1] != "":
+        log(f"{path}: the last line is cut (a crashed run?); left out")
+    return lines[:-1]
+
+
 def read_numeric_csv(path, required):
     """Read a numeric CSV with a header; return {column: float array}.
 
-    Raises InputError naming the file if it is missing or empty, and naming the
-    column if one of `required` is absent.
+    Raises InputError naming the file if it is missing, empty or not UTF-8,
+    and naming the column if one of `required` is absent.
     """
-    if not os.path.isfile(path):
-        raise InputError(f"missing file {path}")
-    with open(path, newline="") as fh:
-        header_line = fh.readline()
-        if not header_line.strip():
-            raise InputError(f"{path}: empty file (no header)")
-        header = [h.strip() for h in header_line.strip().split(",")]
-        missing = [c for c in required if c not in header]
-        if missing:
-            raise InputError(f"{path}: missing column(s) {', '.join(missing)} "
-                             f"(header: {','.join(header)})")
-        try:
-            data = np.loadtxt(fh, delimiter=",", ndmin=2, dtype=float)
-        except ValueError as exc:
-            raise InputError(f"{path}: unreadable number: {exc}") from exc
+    lines = whole_lines(path, read_text(path))
+    if not lines or not lines[0].strip():
+        raise InputError(f"{path}: empty file (no header)")
+    header = [h.strip() for h in lines[0].strip().split(",")]
+    missing = [c for c in required if c not in header]
+    if missing:
+        raise InputError(f"{path}: missing column(s) {', '.join(missing)} "
+                         f"(header: {','.join(header)})")
+    try:
+        data = np.loadtxt(lines[1:], delimiter=",", ndmin=2, dtype=float)
+    except ValueError as exc:
+        raise InputError(f"{path}: unreadable number: {exc}") from exc
     if data.shape[0] == 0:
         raise InputError(f"{path}: no data rows")
     if data.shape[1] != len(header):
@@ -122,20 +145,46 @@ def read_numeric_csv(path, required):
     return {name: data[:, i] for i, name in enumerate(header)}
 
 
-def read_summary(path):
-    if not os.path.isfile(path):
-        raise InputError(f"missing file {path}")
-    try:
-        with open(path) as fh:
-            summary = json.load(fh)
-    except json.JSONDecodeError as exc:
-        raise InputError(f"{path}: not valid JSON: {exc}") from exc
+def check_summary(summary, path):
     if not isinstance(summary, dict):
         raise InputError(f"{path}: expected a JSON object")
     for key in ("scenario", "law", "interaction_range"):
         if key not in summary:
             raise InputError(f"{path}: missing key \"{key}\"")
     return summary
+
+
+def read_summary(path):
+    try:
+        summary = json.loads(read_text(path))
+    except json.JSONDecodeError as exc:
+        raise InputError(f"{path}: not valid JSON: {exc}") from exc
+    return check_summary(summary, path)
+
+
+def summary_from_record(run_dir):
+    """The summary of a folder without summary.json (a crashed run), from its
+    record.pb through `flocktrack record --json`; InputError if it cannot be had."""
+    summary_path = os.path.join(run_dir, "summary.json")
+    record = os.path.join(run_dir, "record.pb")
+    flocktrack = os.environ.get("FLOCKTRACK_BIN")
+    if not os.path.isfile(record):
+        raise InputError(f"missing file {summary_path} (and no record.pb to read the run from)")
+    if not flocktrack:
+        raise InputError(f"missing file {summary_path} (`flocktrack report` would read the run from record.pb)")
+    try:
+        done = subprocess.run([flocktrack, "record", "--json", record], capture_output=True, timeout=300)
+    except (OSError, subprocess.TimeoutExpired) as exc:
+        raise InputError(f"missing file {summary_path}, and `flocktrack record` failed: {exc}") from None
+    if done.returncode not in (0, 1):  # 1: truncated, as a crashed run's record is
+        err = done.stderr.decode("utf-8", "replace").strip()
+        raise InputError(f"missing file {summary_path}, and {record} is not readable: {err}")
+    try:
+        summary = json.loads(done.stdout.decode("utf-8"))
+    except (UnicodeDecodeError, json.JSONDecodeError) as exc:
+        raise InputError(f"{record}: unreadable summary from `flocktrack record`: {exc}") from None
+    log(f"{run_dir}: no summary.json (a crashed run?): the run is read from record.pb")
+    return check_summary(summary, record)
 
 
 def axis_names(prefix, dims):
@@ -151,16 +200,32 @@ def snapshot_columns(dims):
     return ["step", "t", "id"] + axis_names("q", dims) + axis_names("p", dims)
 
 
+def where_it_stops(summary, metrics):
+    """'' for a completed run, else a sentence saying why and where it stops."""
+    if summary.get("completed", True) is True:
+        return ""
+    reason = summary.get("reason") or "no reason recorded"
+    t_last = float(metrics["t"][-1])
+    dt = summary.get("dt")
+    step = f"step {round(t_last / dt)}" if isinstance(dt, (int, float)) and dt > 0 else f"row {len(metrics['t'])}"
+    return f"incomplete run (completed: false): {reason}; metrics.csv stops at t = {t_last:g} s ({step})"
+
+
 def load_run(run_dir):
-    """Load one run folder into a dict: dir, name, summary, dims, metrics, snapshots."""
+    """Load one run folder into a dict: dir, name, summary, dims, metrics, snapshots, stops."""
     if not os.path.isdir(run_dir):
         raise InputError(f"not a directory: {run_dir}")
-    summary = read_summary(os.path.join(run_dir, "summary.json"))
-    dims = int(summary.get("dimensions", 2))
+    summary_path = os.path.join(run_dir, "summary.json")
+    summary = read_summary(summary_path) if os.path.exists(summary_path) else summary_from_record(run_dir)
+    dims = summary.get("dimensions", 2)
+    dims = int(dims) if isinstance(dims, (int, float)) and dims in (2, 3) else dims
     if dims not in (2, 3):
-        raise InputError(f"{run_dir}/summary.json: dimensions must be 2 or 3, got {dims}")
+        raise InputError(f"{run_dir}/summary.json: dimensions must be 2 or 3, got {dims!r}")
     metrics = read_numeric_csv(os.path.join(run_dir, "metrics.csv"), metrics_columns(dims))
     snapshots = read_numeric_csv(os.path.join(run_dir, "snapshots.csv"), snapshot_columns(dims))
+    stops = where_it_stops(summary, metrics)
+    if stops:
+        log(f"{run_dir}: {stops}")
     return {
         "dir": run_dir,
         "name": os.path.basename(os.path.normpath(run_dir)),
@@ -170,6 +235,7 @@ def load_run(run_dir):
         "dims": dims,
         "metrics": metrics,
         "snapshots": snapshots,
+        "stops": stops,
     }
 
 
@@ -520,7 +586,8 @@ def write_report_md(out_dir, figures, runs, load_path):
                  format_value(s.get("agents")), format_value(s.get("seed"))]
         cells += [format_value(s.get(k)) for k in SUMMARY_TABLE_KEYS]
         lines.append("| " + " | ".join(cells) + " |")
-    lines += ["", "Run folders:", ""] + [f"- `{r['name']}`: {os.path.abspath(r['dir'])}" for r in runs]
+    lines += ["", "Run folders:", ""] + [f"- `{r['name']}`: {os.path.abspath(r['dir'])}"
+                                         + (f" — **{r['stops']}**" if r["stops"] else "") for r in runs]
     if load_path:
         lines += ["", f"Load data: {os.path.abspath(load_path)}"]
     path = os.path.join(out_dir, "report.md")
@@ -585,6 +652,9 @@ def main(argv=None):
     except OSError as exc:
         log(f"error: cannot write output: {exc}")
         return EXIT_WRITE_FAILED
+    except Exception as exc:  # noqa: BLE001 -- an input no check foresaw: a clear message, no traceback
+        log(f"error: cannot report on this input ({type(exc).__name__}: {exc})")
+        return EXIT_BAD_INPUT
     return 0
 
 
