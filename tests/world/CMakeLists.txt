@@ -1,9 +1,11 @@
 # Tests of flocktrack::world::Simulation (the in-process engine), the paper's
-# Theorem 1 on the free-space scenarios, and `flocktrack sim` end to end.
+# Theorem 1 on the free-space scenarios, `flocktrack sim` end to end, and a
+# bounded fuzz of the scenario and --initial CSV readers.
 add_executable(world_unit_tests
   simulation_test.cpp
   theorem1_test.cpp
   sim_cli_test.cpp
+  fuzz_readers_test.cpp
 )
 target_include_directories(world_unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../io)
 target_link_libraries(world_unit_tests PRIVATE flocktrack::world flocktrack::io flocktrack::proto GTest::gtest_main
