@@ -2,8 +2,8 @@
 // (they share the process's Cyclone domain) and a child process (this binary
 // re-executed as an echo peer) for the cross-process wire path.
 //
-// Every test case has its own domain id (10..29) so that test cases run in
-// parallel by ctest, and concurrent tests of other backends (Fast DDS 67..79,
+// Every test case has its own domain id (10..20) so that test cases run in
+// parallel by ctest, and concurrent tests of other backends (Fast DDS 21..33,
 // process tests 40..66), never meet.
 #include <gtest/gtest.h>
 

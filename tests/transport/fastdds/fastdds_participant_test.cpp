@@ -3,9 +3,10 @@
 // transient-local late joiners get the last sample per key, counters count,
 // and a keyed topic keeps (many) more than Fast DDS's default 10 instances.
 //
-// Each test uses its own DDS domain (67 + n; FLOCKTRACK_TEST_DOMAIN_BASE
+// Each test uses its own DDS domain (21 + n; FLOCKTRACK_TEST_DOMAIN_BASE
 // moves the block) so concurrently running suites do not see each other
-// (the process tests use 40..66, the Cyclone DDS tests 10..29).
+// (the process tests use 40..66, the Cyclone DDS tests 10..20, the
+// conformance suite 74..75, process.isolation.* 80..82).
 // Everything stays on 127.0.0.1 (the backend's default configuration).
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -84,7 +85,7 @@ int child_prober(int domain) {
 }
 
 int test_domain(int n) {
-  int base = 67;
+  int base = 21;
   if (const char* v = std::getenv("FLOCKTRACK_TEST_DOMAIN_BASE")) base = std::atoi(v);
   return base + n;
 }
