@@ -251,10 +251,11 @@ void BusCore::write(std::uint64_t writer_id, const void* sample) {
     kept.push_back(s);
     if (kept.size() > static_cast<std::size_t>(w.qos.depth)) kept.pop_front();
   }
-  std::set<std::uint64_t> woken;  // participants, each woken once
+  std::vector<std::uint64_t> woken;  // participants, each woken once
   for (const std::uint64_t rid : w.matched) {
     Reader& r = readers_.at(rid);
-    if (deliver(writer_id, w, r, s)) woken.insert(r.participant);
+    if (deliver(writer_id, w, r, s) && std::find(woken.begin(), woken.end(), r.participant) == woken.end())
+      woken.push_back(r.participant);
   }
   for (const std::uint64_t p : woken) data_arrived(p);
 }
@@ -293,7 +294,7 @@ std::size_t BusCore::take(std::uint64_t reader_id, void* out) {
   std::sort(arrived.begin(), arrived.end(),
             [](const Received* a, const Received* b) { return a->arrival < b->arrival; });
   for (const Received* s : arrived) r.type->append(s->data.get(), out);
-  r.inbox.clear();
+  for (auto& [key, samples] : r.inbox) samples.clear();  // keeps the instances' storage for the next step
   return arrived.size();
 }
 
