@@ -142,7 +142,18 @@ class Session {
   }
 
   Wait gather() {
-    const Wait w = wait_until([&] { return complete(); }, Clock::time_point::max(), "neighbour states");
+    auto next_report = Clock::now() + std::chrono::seconds(5);
+    const Wait w = wait_until(
+        [&] {
+          if (complete()) return true;
+          if (Clock::now() >= next_report) {
+            spdlog::warn("agent {}: step {}: {} of {} neighbour states so far (alive {}, heard {})", id_, k_,
+                         neighbours_.size(), body_.expected_neighbours, body_.alive, everyone_states_.size());
+            next_report = Clock::now() + std::chrono::seconds(5);
+          }
+          return false;
+        },
+        Clock::time_point::max(), "neighbour states");
     if (w == Wait::Ready) collect(neighbours_, everyone_states_);
     return w;
   }
@@ -266,8 +277,7 @@ class Session {
   // ---- repeats ------------------------------------------------------------------
 
   void restart_repeats() {
-    const auto first = std::max<Clock::duration>(options_.repeat_first, 3 * step_time_);
-    repeat_ = Backoff(std::chrono::duration_cast<Backoff::Duration>(first), options_.repeat_cap);
+    repeat_ = Backoff(Backoff::first_repeat(step_time_, options_.repeat_first, options_.repeat_cap), options_.repeat_cap);
     repeat_.restart(Clock::now());
   }
 

@@ -10,6 +10,7 @@
 #include "flocktrack/io/cli.hpp"
 #include "flocktrack/io/stop_signal.hpp"
 #include "flocktrack/transport/backend.hpp"
+#include "flocktrack/transport/domain_ports.hpp"
 
 int main(int argc, char** argv) {
   using namespace flocktrack;
@@ -19,7 +20,7 @@ int main(int argc, char** argv) {
                      "Network (env): FLOCKTRACK_DDS_INTERFACE, FLOCKTRACK_DDS_PEERS, FLOCKTRACK_DDS_MULTICAST;\n"
                      "vendor: --dds or FLOCKTRACK_DDS.");
   cl.option("dds", "VENDOR", "DDS backend: " + transport::built_backends_text(), transport::default_backend())
-      .option("domain", "D", "DDS domain id", "0")
+      .option("domain", "D", "DDS domain id, 0..82", "0")
       .option("max-participants", "N", "participants the run may have (sizes discovery)", "130")
       .option("join-timeout", "SECONDS", "wait this long for the world and an id", "120")
       .option("world-timeout", "SECONDS", "exit when the world has been silent this long (it heartbeats every 0.5 s)", "5")
@@ -38,8 +39,9 @@ int main(int argc, char** argv) {
       throw io::UsageError("--world-timeout must be 1..86400 seconds, got " + cl.get("world-timeout"));
     options.world_timeout = std::chrono::milliseconds(static_cast<long long>(world_timeout * 1000));
     options.cells = agent::parse_cell_scheme(cl.get("cells"));
-    const int domain = static_cast<int>(cl.get_int("domain", 0, 232));
-    const int max_participants = static_cast<int>(cl.get_int("max-participants", 2, 10000));
+    const auto range = transport::domain_ports::valid_domain_range();
+    const int domain = static_cast<int>(cl.get_int("domain", range.first, range.last));
+    const int max_participants = static_cast<int>(cl.get_int("max-participants", 2, transport::domain_ports::kMaxParticipants));
     const auto config = transport::ParticipantConfig::from_environment(
         domain, "agent-" + std::to_string(getpid()), max_participants);
     participant = transport::create_participant(cl.get("dds"), config);

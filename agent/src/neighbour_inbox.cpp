@@ -34,7 +34,7 @@ Offer NeighbourInbox::offer(const transport::NeighborState& s) {
   std::map<std::int32_t, transport::NeighborState>* slot = nullptr;
   if (s.step == step_) slot = &current_;
   else if (s.step == step_ + 1) slot = &next_;
-  else if (step_ > 0 && s.step == step_ - 1) return Offer::Repeat;
+  else if (s.step < step_) return Offer::Repeat;
   else return Offer::OutOfStep;
   const auto [it, inserted] = slot->try_emplace(s.id, s);
   if (!inserted && !same_values(it->second, s)) return Offer::Conflicting;

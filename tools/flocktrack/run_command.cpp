@@ -28,6 +28,8 @@
 #include "flocktrack/io/state_csv.hpp"
 #include "flocktrack/io/stop_signal.hpp"
 #include "flocktrack/transport/backend.hpp"
+#include "flocktrack/transport/domain_lease.hpp"
+#include "flocktrack/transport/domain_ports.hpp"
 #include "process_memory.hpp"
 #include "progress.hpp"
 
@@ -157,7 +159,7 @@ int run_command(int argc, const char* const* argv, const char*) {
       .option("dds", "VENDOR", "DDS backend of world and agents: " + backends, transport::default_backend())
       .option("agent-dds", "LIST", "comma-separated vendors the agents cycle through (mixed-vendor run), e.g. "
                                    "fastdds,cyclonedds; default: --dds")
-      .option("domain", "D", "DDS domain id (default: derived from this process id, so runs do not collide)")
+      .option("domain", "D", "DDS domain id, 0..82 (default: a free one, claimed for the run, so runs never collide)")
       .option("join-timeout", "SECONDS", "how long the world waits for all agents", "120")
       .option("agent-timeout", "SECONDS",
               "drop a remote agent whose control is this late (agents here are dropped only when their process "
@@ -173,6 +175,7 @@ int run_command(int argc, const char* const* argv, const char*) {
   std::vector<std::string> agent_dds;
   int agents = 0, domain = 0, stagger_ms = 10;
   std::vector<std::string> world_args;
+  std::optional<transport::DomainLease> lease;  // held until every child has exited
   try {
     if (!cl.parse(argc, argv)) return 0;
     scenario = io::load_scenario_file(cl.get("scenario"));
@@ -200,7 +203,14 @@ int run_command(int argc, const char* const* argv, const char*) {
       agent_dds.push_back(v);
     }
     if (auto cells = cl.get_optional("cells")) agent::parse_cell_scheme(*cells);  // fail here, not in 120 agents
-    domain = static_cast<int>(cl.get_int_optional("domain", 0, 232).value_or(1 + getpid() % 200));
+    // A domain of our own for the run's lifetime: two launches never share one.
+    const auto range = transport::domain_ports::valid_domain_range();
+    const auto requested = cl.get_int_optional("domain", range.first, range.last);
+    lease.emplace(requested ? transport::DomainLease::claim(static_cast<int>(*requested))
+                            : transport::DomainLease::claim_free(transport::DomainLease::guess_for(getpid())));
+    domain = lease->domain();
+    if (const std::string e = transport::domain_ports::plan_error(domain, agents + 10); !e.empty())
+      throw io::UsageError(e);
     stagger_ms = static_cast<int>(cl.get_int("stagger-ms", 0, 10000));
     out_dir = cl.get_optional("out").value_or("out/run-" + scenario.name + "-" + law);
     world_args = {sibling("flocktrack-world").string(), "--scenario", cl.get("scenario"), "--law", law,
@@ -213,6 +223,7 @@ int run_command(int argc, const char* const* argv, const char*) {
       world_args.insert(world_args.end(), {"--steps", std::to_string(*k)});
       scenario.steps = static_cast<int>(*k);
     }
+    io::check_run_size(agents, scenario.steps);
     for (const char* exe : {"flocktrack-world", "flocktrack-agent"})
       if (!fs::exists(sibling(exe))) throw io::UsageError(std::string(exe) + " not found beside flocktrack");
   } catch (const std::exception& e) {

@@ -9,6 +9,7 @@
 #include "flocktrack/io/state_csv.hpp"
 #include "flocktrack/io/stop_signal.hpp"
 #include "flocktrack/transport/backend.hpp"
+#include "flocktrack/transport/domain_ports.hpp"
 #include "flocktrack/world/world_node.hpp"
 
 int main(int argc, char** argv) {
@@ -25,7 +26,7 @@ int main(int argc, char** argv) {
       .option("steps", "K", "stop after K steps (default: the scenario's duration)")
       .option("out", "DIR", "output folder", "out/world")
       .option("dds", "VENDOR", "DDS backend: " + transport::built_backends_text(), transport::default_backend())
-      .option("domain", "D", "DDS domain id", "0")
+      .option("domain", "D", "DDS domain id, 0..82", "0")
       .option("max-participants", "N", "participants the run may have (sizes discovery; default agents + 10)")
       .option("join-timeout", "SECONDS", "wait this long for all agents to join", "120")
       .option("agent-timeout", "SECONDS",
@@ -64,9 +65,10 @@ int main(int argc, char** argv) {
     options.agent_timeout = std::chrono::milliseconds(static_cast<long long>(agent_timeout * 1000));
     options.snapshot_every = static_cast<int>(cl.get_int("snapshot-every", 0, 1000000000));
     options.progress_lines = cl.flag_set("progress");
-    const int domain = static_cast<int>(cl.get_int("domain", 0, 232));
+    const auto range = transport::domain_ports::valid_domain_range();
+    const int domain = static_cast<int>(cl.get_int("domain", range.first, range.last));
     const int max_participants =
-        static_cast<int>(cl.get_int_optional("max-participants", 2, 10000).value_or(scenario->agents + 10));
+        static_cast<int>(cl.get_int_optional("max-participants", 2, transport::domain_ports::kMaxParticipants).value_or(scenario->agents + 10));
     auto config = transport::ParticipantConfig::from_environment(domain, "world", max_participants);
     // Every agent's control and acknowledgements reach the world in the same
     // instant: with the default buffer it dropped thousands of datagrams per run.

@@ -180,8 +180,7 @@ class WorldSession {
     s.control.resize(n);
     s.rejected_since.resize(n);
     s.drop_reason.resize(n);
-    const auto first = std::chrono::duration_cast<Backoff::Duration>(
-        std::max<Clock::duration>(options_.repeat_first, 3 * step_time_));
+    const auto first = Backoff::first_repeat(step_time_, options_.repeat_first, options_.repeat_cap);
     s.resend.assign(n, Backoff(first, options_.repeat_cap));
     for (std::size_t i = 0; i < n; ++i) send_body(s, static_cast<int>(i), target, k);
 
@@ -263,6 +262,7 @@ class WorldSession {
     std::vector<Control> incoming;
     auto next_liveness = Clock::now() + kLivenessEvery;
     const auto step_start = Clock::now();
+    auto next_report = step_start + std::chrono::seconds(5);
     while (s.answered + s.dropped < static_cast<int>(s.agents.size())) {
       if (housekeeping(k) == Outcome::Ended) return Outcome::Ended;
       incoming.clear();
@@ -274,6 +274,10 @@ class WorldSession {
       if (now >= next_liveness) {
         revised = drop_the_dead(s, now - step_start);
         next_liveness = now + kLivenessEvery;
+      }
+      if (now >= next_report) {
+        report_waiting(s, k, now - step_start);
+        next_report = now + std::chrono::seconds(5);
       }
       auto wake = now + milliseconds(50);
       for (std::size_t i = 0; i < s.agents.size(); ++i) {
@@ -289,6 +293,18 @@ class WorldSession {
         p_.wait_for_data(std::max(milliseconds(1), std::chrono::ceil<milliseconds>(wake - Clock::now())));
     }
     return Outcome::Continue;
+  }
+
+  // A step that takes long says whom it waits for: slow is allowed, silent is not.
+  void report_waiting(const StepState& s, int k, Clock::duration waited) const {
+    std::string who;
+    int count = 0;
+    for (std::size_t i = 0; i < s.agents.size(); ++i) {
+      if (!s.waiting_for(static_cast<int>(i))) continue;
+      if (++count <= 8) who += (who.empty() ? "" : ", ") + std::to_string(s.agents[i].id);
+    }
+    spdlog::info("world: step {} waits for {} agent(s) after {:.0f} s: {}{}", k, count,
+                 std::chrono::duration<double>(waited).count(), who, count > 8 ? ", ..." : "");
   }
 
   void judge(StepState& s, const Control& c, int k) {

@@ -33,8 +33,8 @@ struct AgentOptions {
   // The world writes a RunStatus heartbeat every half second; this much
   // silence means it is gone, and the agent exits (1) instead of waiting.
   std::chrono::milliseconds world_timeout{5000};
-  // Repeats while a step is open: the first after max(repeat_first,
-  // 3 x the recent step time), doubling up to repeat_cap.
+  // Repeats while a step is open: the first after twice the recent step time
+  // (within [repeat_first, repeat_cap]), then doubling up to repeat_cap.
   std::chrono::milliseconds repeat_first{30};
   std::chrono::milliseconds repeat_cap{250};
   CellScheme cells;  // `dimensions` is taken from the scenario

@@ -19,7 +19,7 @@ namespace flocktrack::agent {
 
 enum class Offer {
   Kept,         // a state of step k or k + 1, stored (or the same state again)
-  Repeat,       // step k − 1: a repeat of a finished step, ignored
+  Repeat,       // an older step: a late repeat of a finished step, ignored
   Implausible,  // NaN, inf, absurd values or a bad id: rejected
   OutOfStep,    // any other step: rejected
   Conflicting,  // same sender and step as a kept state, other values: rejected

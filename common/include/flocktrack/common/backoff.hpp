@@ -19,6 +19,14 @@ class Backoff {
 
   Backoff(Duration first, Duration cap) : first_(first), cap_(std::max(first, cap)) {}
 
+  // The first repeat of a step: twice the recent step time, so a healthy
+  // step never repeats, but within [floor, cap]. The cap matters: repeats
+  // make a step slower, and a first repeat that grew with the step time
+  // would feed on itself.
+  static Duration first_repeat(Clock::duration step_time, Duration floor, Duration cap) {
+    return std::clamp(std::chrono::duration_cast<Duration>(2 * step_time), floor, std::max(floor, cap));
+  }
+
   // The original was sent at `now`: the first repeat is due `first` later.
   void restart(Clock::time_point now) {
     interval_ = first_;

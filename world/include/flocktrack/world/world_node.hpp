@@ -42,8 +42,8 @@ struct WorldOptions {
   std::chrono::milliseconds agent_timeout{10000};
   // An agent that sends nothing but rejected controls for this long is dropped.
   std::chrono::milliseconds reject_timeout{10000};
-  // Body re-sends to a silent agent: the first after max(repeat_first,
-  // 3 x the recent step time), doubling up to repeat_cap.
+  // Body re-sends to a silent agent: the first after twice the recent step time
+  // (within [repeat_first, repeat_cap]), then doubling up to repeat_cap.
   std::chrono::milliseconds repeat_first{30};
   std::chrono::milliseconds repeat_cap{250};
   int snapshot_every = 50;
