@@ -12,3 +12,10 @@ foreach(b IN LISTS FLOCKTRACK_BACKENDS)
     PROPERTIES LABELS process TIMEOUT 180 RESOURCE_LOCK conformance_${b}
     DISCOVERY_TIMEOUT 30)
 endforeach()
+if("fastdds" IN_LIST FLOCKTRACK_BACKENDS)
+  # Fast DDS as mixed-vendor runs configure it: partition changes by
+  # recreating the endpoint (FLOCKTRACK_FASTDDS_TUNING=recreate=1).
+  gtest_discover_tests(transport_conformance_test TEST_FILTER "*/fastdds" TEST_SUFFIX ".recreate"
+    PROPERTIES LABELS process TIMEOUT 180 RESOURCE_LOCK conformance_fastdds
+    ENVIRONMENT FLOCKTRACK_FASTDDS_TUNING=recreate=1 DISCOVERY_TIMEOUT 30)
+endif()
