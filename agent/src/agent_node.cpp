@@ -303,7 +303,9 @@ class Session {
       const auto now = Clock::now();
       if (now >= deadline)
         return fail("timed out after " + std::to_string(options_.join_timeout.count()) + " ms waiting for " + what);
-      if (id_ >= 0 && now - world_seen_ > options_.world_timeout)
+      // From the first body on: before it, joining and discovery may keep
+      // the world's heartbeat from us for long (join_timeout governs then).
+      if (k_ > 0 && now - world_seen_ > options_.world_timeout)
         return fail("no sign of the world for " + std::to_string(options_.world_timeout.count()) +
                     " ms while waiting for " + what + ": it is gone");
       auto wake = std::min(deadline, now + milliseconds(100));
