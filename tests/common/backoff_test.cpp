@@ -1,0 +1,39 @@
+// When the lock-step repair repeats a sample (backoff.hpp).
+#include "flocktrack/common/backoff.hpp"
+
+#include <gtest/gtest.h>
+
+namespace flocktrack {
+namespace {
+
+using std::chrono::milliseconds;
+
+TEST(Backoff, FirstRepeatThenDoublingUpToTheCap) {
+  Backoff b(milliseconds(30), milliseconds(250));
+  const auto t0 = Backoff::Clock::time_point{} + std::chrono::hours(1);
+  b.restart(t0);
+  EXPECT_FALSE(b.due(t0 + milliseconds(29)));
+  EXPECT_TRUE(b.due(t0 + milliseconds(30)));
+  auto t = t0 + milliseconds(30);
+  std::vector<long> gaps;
+  for (int i = 0; i < 6; ++i) {
+    b.sent(t);
+    gaps.push_back(std::chrono::duration_cast<milliseconds>(b.next_due() - t).count());
+    t = b.next_due();
+  }
+  EXPECT_EQ(gaps, (std::vector<long>{60, 120, 240, 250, 250, 250}));
+  b.restart(t);  // a new step starts over
+  EXPECT_EQ(std::chrono::duration_cast<milliseconds>(b.next_due() - t).count(), 30);
+}
+
+TEST(Backoff, FirstRepeatIsTwiceTheStepTimeWithinFloorAndCap) {
+  const auto floor = milliseconds(30), cap = milliseconds(250);
+  EXPECT_EQ(Backoff::first_repeat(milliseconds(0), floor, cap), floor);
+  EXPECT_EQ(Backoff::first_repeat(milliseconds(40), floor, cap), milliseconds(80));
+  // A slow step must not push the first repeat beyond the cap: repeats
+  // slow a step down, and an uncapped first repeat fed on itself.
+  EXPECT_EQ(Backoff::first_repeat(milliseconds(5000), floor, cap), cap);
+}
+
+}  // namespace
+}  // namespace flocktrack
