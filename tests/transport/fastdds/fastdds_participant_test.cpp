@@ -1,9 +1,13 @@
 // The Fast DDS backend through the neutral interface: every topic type
 // round-trips field by field, partitions filter and can be changed live,
-// transient-local late joiners get the last sample per key, counters count,
-// and a keyed topic keeps (many) more than Fast DDS's default 10 instances.
+// transient-local late joiners get the last sample per key while volatile
+// (per-step) topics give them nothing, counters count, and a keyed topic
+// keeps (many) more than Fast DDS's default 10 instances.
 //
-// Each test uses its own DDS domain (21 + n; FLOCKTRACK_TEST_DOMAIN_BASE
+// The tests read topic_qos(): a sample on a best-effort topic is written
+// until the reader has it (bounded), as the nodes repeat what a step lacks.
+//
+// Each test uses its own DDS domain (21 + n, n = 0..13; FLOCKTRACK_TEST_DOMAIN_BASE
 // moves the block) so concurrently running suites do not see each other
 // (the process tests use 40..66, the Cyclone DDS tests 10..20, the
 // conformance suite 74..75, process.isolation.* 80..82).
@@ -26,6 +30,7 @@
 #include <filesystem>
 #include <string>
 #include <thread>
+#include <type_traits>
 #include <vector>
 
 #include "flocktrack/fastdds/fastdds_participant.hpp"
@@ -48,8 +53,9 @@ std::unique_ptr<ft::Participant> make_participant_for_child(int domain) {
 
 std::string g_self;  // path of this binary, for the child-writer mode
 
-// --child-writer <domain>: writes one big RunConfig and 60 keyed Body samples
-// (ids 1..60, transient-local) and then idles until killed.
+// --child-writer <domain>: writes one big RunConfig (reliable,
+// transient-local) once, and 60 keyed Body samples (ids 1..60, best-effort,
+// volatile) every 100 ms, until killed (at most 30 s).
 int child_writer(int domain) {
   auto a = make_participant_for_child(domain);
   auto wc = a->create_writer<ft::RunConfig>();
@@ -59,14 +65,16 @@ int child_writer(int domain) {
   c.law = "single";
   for (int i = 0; i < 200000; ++i) c.scenario_text.push_back(static_cast<char>('a' + i % 26));
   wc->write(c);
-  for (int id = 1; id <= 60; ++id) {
-    ft::Body b;
-    b.id = id;
-    b.q = {0, id * 0.5, 0};
-    b.target_p = {0, 0, -1.0 / id};
-    wb->write(b);
+  for (int round = 0; round < 300; ++round) {
+    for (int id = 1; id <= 60; ++id) {
+      ft::Body b;
+      b.id = id;
+      b.q = {0, id * 0.5, 0};
+      b.target_p = {0, 0, -1.0 / id};
+      wb->write(b);
+    }
+    std::this_thread::sleep_for(100ms);
   }
-  std::this_thread::sleep_for(30s);
   return 0;
 }
 
@@ -118,6 +126,91 @@ std::vector<T> take_until(ft::Participant& p, ft::Reader<T>& r, std::size_t coun
     r.take(got);
   }
   return got;
+}
+
+template <class T>
+ft::TopicQos qos_of() {
+  return ft::topic_qos(ft::TopicTraits<T>::id);
+}
+
+// Writes `sample` until `r` has handed out a sample `is_it` accepts (all it
+// takes is appended to `got`). On a reliable topic one write must do. A
+// best-effort one may lose it (as the nodes repeat what a step lacks): it is
+// written again every 100 ms, at most 50 times.
+template <class T>
+bool write_until_taken(ft::Participant& p, ft::Writer<T>& w, ft::Reader<T>& r, const T& sample,
+                       std::vector<T>& got, const std::type_identity_t<std::function<bool(const T&)>>& is_it) {
+  const bool repeat = !qos_of<T>().reliable;
+  const auto found = [&] { return std::any_of(got.begin(), got.end(), is_it); };
+  for (int write = 0; write < (repeat ? 50 : 1); ++write) {
+    w.write(sample);
+    const auto deadline = std::chrono::steady_clock::now() + (repeat ? 100ms : 5000ms);
+    while (std::chrono::steady_clock::now() < deadline) {
+      p.wait_for_data(20ms);
+      r.take(got);
+      if (found()) return true;
+    }
+  }
+  return found();
+}
+
+// Writes `sample` until `p` has data, without taking it (best-effort: again
+// every 100 ms, at most 50 times).
+template <class T>
+bool write_until_data(ft::Participant& p, ft::Writer<T>& w, const T& sample) {
+  const bool repeat = !qos_of<T>().reliable;
+  for (int write = 0; write < (repeat ? 50 : 1); ++write) {
+    w.write(sample);
+    if (p.wait_for_data(repeat ? 100ms : 5000ms)) return true;
+  }
+  return false;
+}
+
+// What `r` takes while `sample` is written (a best-effort one every 20 ms for
+// 300 ms, so that one lost sample cannot pass for filtering) and 300 ms after.
+template <class T>
+std::vector<T> taken_while_writing(ft::Participant& p, ft::Writer<T>& w, ft::Reader<T>& r, const T& sample) {
+  const int writes = qos_of<T>().reliable ? 1 : 15;
+  for (int i = 0; i < writes; ++i) {
+    w.write(sample);
+    if (writes > 1) std::this_thread::sleep_for(20ms);
+  }
+  std::vector<T> got;
+  p.wait_for_data(300ms);
+  std::this_thread::sleep_for(300ms);
+  r.take(got);
+  return got;
+}
+
+// A keyed sample carrying a number, for the tests that run alike on a
+// reliable transient-local topic (Assignment) and on a best-effort volatile
+// one (NeighborState).
+template <class T>
+T numbered(int key, std::uint32_t n);
+template <>
+ft::Assignment numbered<ft::Assignment>(int key, std::uint32_t n) {
+  return {static_cast<std::uint64_t>(key), static_cast<std::int32_t>(n)};
+}
+template <>
+ft::NeighborState numbered<ft::NeighborState>(int key, std::uint32_t n) {
+  return {key, n, {double(n), 0, 0}, {0, 0, 0}};
+}
+std::uint32_t number_of(const ft::Assignment& s) { return static_cast<std::uint32_t>(s.id); }
+std::uint32_t number_of(const ft::NeighborState& s) { return s.step; }
+template <class T>
+std::function<bool(const T&)> numbered_as(std::uint32_t n) {
+  return [n](const T& s) { return number_of(s) == n; };
+}
+template <class T>
+bool has_number(const std::vector<T>& got, std::uint32_t n) {
+  return std::any_of(got.begin(), got.end(), numbered_as<T>(n));
+}
+
+template <class T>
+std::size_t distinct_ids(const std::vector<T>& got) {
+  std::set<long long> ids;
+  for (const T& s : got) ids.insert(s.id);
+  return ids.size();
 }
 
 template <class T>
@@ -238,70 +331,101 @@ TEST(FastddsParticipant, EveryTopicRoundTripsFieldByField) {
   }
 }
 
-TEST(FastddsParticipant, PartitionsFilterAndChangeLive) {
-  const int d = test_domain(2);
+namespace {
+
+// Partitions filter and change live on a topic of either kind. The reader
+// switched into the writer's partition gets the sample written before the
+// switch if and only if the topic is transient-local.
+template <class T>
+void check_partitions_filter_and_change_live(int d) {
+  SCOPED_TRACE(ft::TopicTraits<T>::name);
+  const ft::TopicQos qos = qos_of<T>();
   auto a = make(d, "part-a");
   auto b = make(d, "part-b");
-  auto w = a->create_writer<ft::NeighborState>({"c2"});
-  auto r = b->create_reader<ft::NeighborState>({"c1"});
+  auto w = a->create_writer<T>({"c2"});
+  auto r = b->create_reader<T>({"c1"});
   // Give discovery time to (not) match.
   std::this_thread::sleep_for(1s);
   EXPECT_EQ(w->matched_readers(), 0);
   EXPECT_EQ(r->matched_writers(), 0);
-  w->write({1, 10, {1, 1, 1}, {0, 0, 0}});
-  std::vector<ft::NeighborState> got;
-  b->wait_for_data(300ms);
-  r->take(got);
-  EXPECT_TRUE(got.empty()) << "a reader in c1 got a sample written in c2";
+  EXPECT_TRUE(taken_while_writing(*b, *w, *r, numbered<T>(1, 10)).empty())
+      << "a reader in c1 got a sample written in c2";
 
   r->set_partitions({"c2"});
-  // Transient-local: the sample written before the switch arrives too.
-  got = take_until(*b, *r, 1);
-  ASSERT_EQ(got.size(), 1u);
-  EXPECT_EQ(got[0].step, 10u);
-  EXPECT_EQ(r->matched_writers(), 1);
-  w->write({1, 11, {2, 2, 2}, {0, 0, 0}});
-  got = take_until(*b, *r, 1);
-  ASSERT_EQ(got.size(), 1u);
-  EXPECT_EQ(got[0].step, 11u);
+  std::vector<T> got;
+  if (qos.transient_local) {
+    // The sample written before the switch arrives too.
+    got = take_until(*b, *r, 1);
+    ASSERT_EQ(got.size(), 1u);
+    EXPECT_EQ(number_of(got[0]), 10u);
+    EXPECT_EQ(r->matched_writers(), 1);
+  } else {
+    ASSERT_TRUE(eventually([&] { return r->matched_writers() == 1 && w->matched_readers() == 1; }));
+  }
+  got.clear();
+  ASSERT_TRUE(write_until_taken(*b, *w, *r, numbered<T>(1, 11), got, numbered_as<T>(11)));
+  b->wait_for_data(200ms);
+  r->take(got);
+  if (qos.reliable) {
+    EXPECT_EQ(got.size(), 1u);
+  }
+  for (const T& s : got) {  // a volatile topic never hands out 10, written before the match
+    EXPECT_EQ(number_of(s), 11u);
+  }
 
   // Writer side: move the writer away, the reader stops getting samples.
   w->set_partitions({"c3"});
   ASSERT_TRUE(eventually([&] { return r->matched_writers() == 0; }));
-  w->write({1, 12, {3, 3, 3}, {0, 0, 0}});
-  got.clear();
-  b->wait_for_data(300ms);
-  r->take(got);
-  EXPECT_TRUE(got.empty());
+  EXPECT_TRUE(taken_while_writing(*b, *w, *r, numbered<T>(1, 12)).empty());
   EXPECT_EQ(a->counters().snapshot().partition_changes, 1u);
   EXPECT_EQ(b->counters().snapshot().partition_changes, 1u);
 }
 
-// recreate=1 (set by the launcher for runs with Cyclone DDS agents): a
-// partition change deletes and recreates the endpoint, and what the reader had
-// received before is still handed out.
-TEST(FastddsParticipant, PartitionChangeByRecreationKeepsReceivedSamples) {
+// recreate=1: what the reader received before its recreation is still
+// handed out. On a transient-local topic the new writer's history (written
+// before the new reader existed) reaches the new reader too; on a volatile
+// one only what is written after the match does.
+template <class T>
+void check_recreation_keeps_received_samples(int d) {
+  SCOPED_TRACE(ft::TopicTraits<T>::name);
   ::setenv("FLOCKTRACK_FASTDDS_TUNING", "recreate=1", 1);
-  const int d = test_domain(9);
   auto a = make(d, "recreate-a");
   auto b = make(d, "recreate-b");
   ::unsetenv("FLOCKTRACK_FASTDDS_TUNING");
-  auto w = a->create_writer<ft::NeighborState>({"c1"});
-  auto r = b->create_reader<ft::NeighborState>({"c1"});
-  ASSERT_TRUE(eventually([&] { return r->matched_writers() == 1; }));
-  w->write({1, 20, {1, 1, 1}, {0, 0, 0}});
-  ASSERT_TRUE(eventually([&] { return b->wait_for_data(50ms); }));
-  w->set_partitions({"c2"});  // a new writer: step 20 is gone from every history but r's
-  w->write({1, 21, {2, 2, 2}, {0, 0, 0}});
-  r->set_partitions({"c2"});  // a new reader: step 20, received and not taken, must survive
-  std::vector<ft::NeighborState> got;
-  ASSERT_TRUE(eventually([&] {
-    r->take(got);
-    return std::any_of(got.begin(), got.end(), [](const ft::NeighborState& s) { return s.step == 21u; });
-  }));
-  EXPECT_TRUE(std::any_of(got.begin(), got.end(), [](const ft::NeighborState& s) { return s.step == 20u; }))
-      << "the sample received before the recreation was lost";
+  auto w = a->create_writer<T>({"c1"});
+  auto r = b->create_reader<T>({"c1"});
+  ASSERT_TRUE(eventually([&] { return r->matched_writers() == 1 && w->matched_readers() == 1; }));
+  ASSERT_TRUE(write_until_data(*b, *w, numbered<T>(1, 20)));
+  w->set_partitions({"c2"});  // a new writer: 20 is gone from every history but r's
+  w->write(numbered<T>(1, 21));
+  r->set_partitions({"c2"});  // a new reader: 20, received and not taken, must survive
+  std::vector<T> got;
+  if (qos_of<T>().transient_local) {
+    ASSERT_TRUE(eventually([&] {
+      r->take(got);
+      return has_number(got, 21);
+    }));
+  } else {
+    ASSERT_TRUE(write_until_taken(*b, *w, *r, numbered<T>(1, 21), got, numbered_as<T>(21)));
+  }
+  EXPECT_TRUE(has_number(got, 20)) << "the sample received before the recreation was lost";
   EXPECT_EQ(a->counters().snapshot().partition_changes, 1u);
+}
+
+}  // namespace
+
+// Assignment: reliable, transient-local. NeighborState: best-effort,
+// volatile (topics.hpp); each on its own pair of participants.
+TEST(FastddsParticipant, PartitionsFilterAndChangeLive) {
+  check_partitions_filter_and_change_live<ft::Assignment>(test_domain(2));
+  check_partitions_filter_and_change_live<ft::NeighborState>(test_domain(2));
+}
+
+// recreate=1 (set by the launcher for runs with Cyclone DDS agents): a
+// partition change deletes and recreates the endpoint.
+TEST(FastddsParticipant, PartitionChangeByRecreationKeepsReceivedSamples) {
+  check_recreation_keeps_received_samples<ft::Assignment>(test_domain(9));
+  check_recreation_keeps_received_samples<ft::NeighborState>(test_domain(9));
 }
 
 TEST(FastddsParticipant, TransientLocalLateJoinerGetsLastSamplePerKey) {
@@ -369,7 +493,8 @@ TEST(FastddsParticipant, KeyedTopicKeepsFiftyInstances) {
   const int d = test_domain(5);
   auto a = make(d, "keys-a");
   auto b = make(d, "keys-b");
-  // 50 writers, one key each (agents' state writers) ...
+  // The per-step topics (best-effort): 50 writers, one key each (agents'
+  // state writers) ...
   std::vector<std::unique_ptr<ft::Writer<ft::NeighborState>>> writers;
   for (int i = 0; i < 50; ++i) writers.push_back(a->create_writer<ft::NeighborState>());
   // ... and one writer with 50 keys (the world's pattern).
@@ -377,28 +502,100 @@ TEST(FastddsParticipant, KeyedTopicKeepsFiftyInstances) {
   auto r = b->create_reader<ft::NeighborState>();
   auto rc = b->create_reader<ft::Control>();
   ASSERT_TRUE(eventually([&] { return r->matched_writers() == 50 && rc->matched_writers() == 1; }, 10s));
-  for (int i = 0; i < 50; ++i) writers[i]->write({i, 1, {double(i), 0, 0}, {0, 0, 0}});
-  for (int i = 0; i < 50; ++i) {
-    ft::Control c;
-    c.id = i;
-    c.step = 1;
-    multi->write(c);
+  // The reader must hold all 50 instances at once: a round writes every key,
+  // lets the samples land and takes once, so a reader that keeps fewer
+  // instances cannot pass by being emptied in between. A round that lost a
+  // sample is repeated (at most 20 rounds).
+  std::size_t most = 0, most_c = 0;
+  for (int round = 0; round < 20 && (most < 50 || most_c < 50); ++round) {
+    for (int i = 0; i < 50; ++i) writers[i]->write({i, 1, {double(i), 0, 0}, {0, 0, 0}});
+    for (int i = 0; i < 50; ++i) {
+      ft::Control c;
+      c.id = i;
+      c.step = 1;
+      multi->write(c);
+    }
+    b->wait_for_data(1s);
+    std::this_thread::sleep_for(300ms);
+    std::vector<ft::NeighborState> got;
+    std::vector<ft::Control> gotc;
+    r->take(got);
+    rc->take(gotc);
+    most = std::max(most, distinct_ids(got));
+    most_c = std::max(most_c, distinct_ids(gotc));
   }
-  auto got = take_until(*b, *r, 50);
-  auto gotc = take_until(*b, *rc, 50);
-  std::set<int> ids, idsc;
-  for (const auto& s : got) ids.insert(s.id);
-  for (const auto& s : gotc) idsc.insert(s.id);
-  EXPECT_EQ(ids.size(), 50u);
-  EXPECT_EQ(idsc.size(), 50u);
+  EXPECT_EQ(most, 50u);
+  EXPECT_EQ(most_c, 50u);
 
-  // A late joiner sees all 50 instances of the transient-local topic.
+  // The transient-local topics: 50 writers of one key each (the agents' join
+  // requests) and one writer of 50 keys (the world's assignments). A late
+  // joiner sees all 50 instances of each.
+  std::vector<std::unique_ptr<ft::Writer<ft::JoinRequest>>> joins;
+  for (int i = 0; i < 50; ++i) joins.push_back(a->create_writer<ft::JoinRequest>());
+  auto assign = a->create_writer<ft::Assignment>();
+  for (int i = 0; i < 50; ++i) joins[i]->write({static_cast<std::uint64_t>(1000 + i), i, "h"});
+  for (int i = 0; i < 50; ++i) assign->write({static_cast<std::uint64_t>(1000 + i), i});
   auto c = make(d, "keys-c");
-  auto late = c->create_reader<ft::NeighborState>();
-  auto got_late = take_until(*c, *late, 50, 10s);
-  std::set<int> ids_late;
-  for (const auto& s : got_late) ids_late.insert(s.id);
-  EXPECT_EQ(ids_late.size(), 50u);
+  auto late_j = c->create_reader<ft::JoinRequest>();
+  auto late_a = c->create_reader<ft::Assignment>();
+  const auto got_j = take_until(*c, *late_j, 50, 10s);
+  const auto got_a = take_until(*c, *late_a, 50, 10s);
+  std::set<std::uint64_t> tokens_j, tokens_a;
+  for (const auto& s : got_j) tokens_j.insert(s.token);
+  for (const auto& s : got_a) tokens_a.insert(s.token);
+  EXPECT_EQ(tokens_j.size(), 50u);
+  EXPECT_EQ(tokens_a.size(), 50u);
+}
+
+namespace {
+
+// A reader created after a write gets that write if and only if the topic is
+// transient-local, and what is written after it matched either way.
+template <class T>
+void check_late_reader(ft::Participant& a, ft::Participant& b, const T& sample) {
+  SCOPED_TRACE(ft::TopicTraits<T>::name);
+  auto w = a.create_writer<T>();
+  w->write(sample);
+  auto r = b.create_reader<T>();
+  ASSERT_TRUE(eventually([&] { return r->matched_writers() == 1 && w->matched_readers() == 1; }));
+  std::vector<T> got;
+  if (qos_of<T>().transient_local) {
+    got = take_until(b, *r, 1);
+    EXPECT_EQ(got.size(), 1u) << "transient-local, but the late reader lacks the sample written before it";
+  } else {
+    // Absence cannot be awaited: half a second after the match.
+    std::this_thread::sleep_for(500ms);
+    r->take(got);
+    EXPECT_TRUE(got.empty()) << "volatile, but the late reader got the sample written before it";
+  }
+  got.clear();
+  ASSERT_TRUE(write_until_taken(b, *w, *r, sample, got, [](const T&) { return true; }));
+}
+
+}  // namespace
+
+// The per-step topics (Body, NeighborState, Control) are volatile on Fast DDS
+// as topics.hpp says, and the set-up topics transient-local.
+TEST(FastddsParticipant, LateReadersGetHistoryOnlyOnTransientLocalTopics) {
+  const int d = test_domain(13);
+  auto a = make(d, "late-a");
+  auto b = make(d, "late-b");
+  EXPECT_FALSE(qos_of<ft::Body>().transient_local);
+  EXPECT_FALSE(qos_of<ft::NeighborState>().transient_local);
+  EXPECT_FALSE(qos_of<ft::Control>().transient_local);
+  ft::Body body;
+  body.id = 4;
+  body.step = 2;
+  ft::Control control;
+  control.id = 4;
+  control.step = 2;
+  check_late_reader<ft::Body>(*a, *b, body);
+  check_late_reader<ft::NeighborState>(*a, *b, {4, 2, {1, 2, 3}, {0, 0, 0}});
+  check_late_reader<ft::Control>(*a, *b, control);
+  check_late_reader<ft::JoinRequest>(*a, *b, {4, 2, "h"});
+  check_late_reader<ft::Assignment>(*a, *b, {4, 2});
+  check_late_reader<ft::RunConfig>(*a, *b, {4, "s", "nocom", 2});
+  check_late_reader<ft::RunStatus>(*a, *b, {4, ft::RunPhase::Running, 2, ""});
 }
 
 TEST(FastddsParticipant, DefaultConfigBindsOnlyLoopback) {
@@ -451,7 +648,13 @@ TEST(FastddsParticipant, SamplesCrossProcessesSerialized) {
     ::_exit(127);
   }
   auto cfg = take_until(*b, *rc, 1, 10s);
-  auto bodies = take_until(*b, *rb, 60, 10s);
+  // Body is best-effort and volatile: the child repeats its 60 samples.
+  std::vector<ft::Body> bodies;
+  eventually([&] {
+    b->wait_for_data(20ms);
+    rb->take(bodies);
+    return distinct_ids(bodies) == 60;
+  }, 10s);
   ::kill(child, SIGKILL);
   ::waitpid(child, nullptr, 0);
   ASSERT_EQ(cfg.size(), 1u);
