@@ -2,11 +2,15 @@
 // (they share the process's Cyclone domain) and a child process (this binary
 // re-executed as an echo peer) for the cross-process wire path.
 //
-// Every test case has its own domain id (10..20) so that test cases run in
-// parallel by ctest, and concurrent tests of other backends (Fast DDS 21..33,
+// The tests read topic_qos(): a sample on a best-effort topic is written
+// until the reader has it (bounded), as the nodes repeat what a step lacks.
+//
+// Every test case has its own domain id (9..20) so that test cases run in
+// parallel by ctest, and concurrent tests of other backends (Fast DDS 21..34,
 // process tests 40..66), never meet.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <bit>
 #include <chrono>
 #include <csignal>
@@ -22,6 +26,7 @@
 #include <string>
 #include <sys/wait.h>
 #include <thread>
+#include <type_traits>
 #include <unistd.h>
 #include <vector>
 
@@ -74,6 +79,42 @@ bool take_at_least(ft::Participant& p, ft::Reader<T>& r, std::vector<T>& out, st
     r.take(out);
     return out.size() >= n;
   }, timeout);
+}
+
+template <class T>
+ft::TopicQos qos_of() {
+  return ft::topic_qos(ft::TopicTraits<T>::id);
+}
+
+// Writes `sample` until `r` has handed out a sample `is_it` accepts (all it
+// takes is appended to `got`). On a reliable topic one write must do. A
+// best-effort one may lose it (as the nodes repeat what a step lacks): it is
+// written again every 100 ms, at most 50 times.
+template <class T>
+bool write_until_taken(ft::Participant& p, ft::Writer<T>& w, ft::Reader<T>& r, const T& sample,
+                       std::vector<T>& got, const std::type_identity_t<std::function<bool(const T&)>>& is_it) {
+  const bool repeat = !qos_of<T>().reliable;
+  const auto found = [&] {
+    r.take(got);
+    return std::any_of(got.begin(), got.end(), is_it);
+  };
+  for (int write = 0; write < (repeat ? 50 : 1); ++write) {
+    w.write(sample);
+    if (wait_until(p, found, repeat ? 100ms : 10000ms)) return true;
+  }
+  return false;
+}
+
+// Writes `sample` until `p` has data, without taking it (best-effort: again
+// every 100 ms, at most 50 times).
+template <class T>
+bool write_until_data(ft::Participant& p, ft::Writer<T>& w, const T& sample) {
+  const bool repeat = !qos_of<T>().reliable;
+  for (int write = 0; write < (repeat ? 50 : 1); ++write) {
+    w.write(sample);
+    if (p.wait_for_data(repeat ? 100ms : 10000ms)) return true;
+  }
+  return false;
 }
 
 // Exact bitwise double comparison.
@@ -201,20 +242,34 @@ class Child {
   pid_t pid_ = -1;
 };
 
-// One round trip per message type through the child process.
+// One round trip per message type through the child process. A reliable
+// topic echoes each sample exactly once; a best-effort one is written until
+// the echo comes back, and every echo (repeats too) is a sample sent.
 template <class T>
 void round_trip(ft::Participant& p, const std::vector<T>& samples) {
+  const std::string name(ft::topic_name(ft::TopicTraits<T>::id));
   auto w = p.create_writer<T>({"ping"});
   auto r = p.create_reader<T>({"pong"});
-  ASSERT_TRUE(wait_matched(p, *w, 1, 20s)) << ft::topic_name(ft::TopicTraits<T>::id);
-  ASSERT_TRUE(wait_matched(p, *r, 1, 20s)) << ft::topic_name(ft::TopicTraits<T>::id);
+  ASSERT_TRUE(wait_matched(p, *w, 1, 20s)) << name;
+  ASSERT_TRUE(wait_matched(p, *r, 1, 20s)) << name;
   std::vector<T> got;
-  for (const T& s : samples) {
-    w->write(s);
-    ASSERT_TRUE(take_at_least(p, *r, got, got.size() + 1)) << ft::topic_name(ft::TopicTraits<T>::id);
-    EXPECT_TRUE(equal(got.back(), s)) << ft::topic_name(ft::TopicTraits<T>::id) << " sample " << got.size();
+  if (qos_of<T>().reliable) {
+    for (const T& s : samples) {
+      w->write(s);
+      ASSERT_TRUE(take_at_least(p, *r, got, got.size() + 1)) << name;
+      EXPECT_TRUE(equal(got.back(), s)) << name << " sample " << got.size();
+    }
+    EXPECT_EQ(got.size(), samples.size()) << name;
+    return;
   }
-  EXPECT_EQ(got.size(), samples.size());
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    const T& s = samples[i];
+    ASSERT_TRUE(write_until_taken(p, *w, *r, s, got, [&](const T& g) { return equal(g, s); }))
+        << name << " sample " << i + 1;
+  }
+  for (const T& g : got)
+    EXPECT_TRUE(std::any_of(samples.begin(), samples.end(), [&](const T& s) { return equal(g, s); }))
+        << name << ": an echo that was never sent";
 }
 
 }  // namespace
@@ -349,58 +404,98 @@ TEST(CycloneDdsParticipant, PartitionsFilter) {
   EXPECT_EQ(a->counters().snapshot().partition_changes, 0u);
 }
 
+// (token, id) of each Assignment, to compare what a reader got.
+std::multiset<std::pair<std::uint64_t, std::int32_t>> pairs(const std::vector<ft::Assignment>& got) {
+  std::multiset<std::pair<std::uint64_t, std::int32_t>> out;
+  for (const auto& s : got) out.insert({s.token, s.id});
+  return out;
+}
+
+// On a transient-local topic (Assignment: keyed by token): the recreated
+// reader keeps what it received, gets the new partitions' histories, and
+// never anything twice.
 TEST(CycloneDdsParticipant, ReaderSetPartitionsSwitchesAndKeepsWhatItReceived) {
+  using Pairs = std::multiset<std::pair<std::uint64_t, std::int32_t>>;
+  ASSERT_TRUE(qos_of<ft::Assignment>().transient_local);
   auto a = make(14, "a");
   auto b = make(14, "b");
-  auto w1 = a->create_writer<ft::NeighborState>({"c1"});
-  auto w2 = a->create_writer<ft::NeighborState>({"c2"});
-  auto r = b->create_reader<ft::NeighborState>({"c1"});
+  auto w1 = a->create_writer<ft::Assignment>({"c1"});
+  auto w2 = a->create_writer<ft::Assignment>({"c2"});
+  auto r = b->create_reader<ft::Assignment>({"c1"});
   ASSERT_TRUE(wait_matched(*b, *r, 1));
-  w1->write({1, 1, {1, 0, 0}, {}});
-  w2->write({2, 1, {2, 0, 0}, {}});
+  w1->write({1, 1});
+  w2->write({2, 1});
   // Received by the reader, not yet taken.
   ASSERT_TRUE(wait_until(*b, [&] { return w1->matched_readers() == 1; }));
   std::this_thread::sleep_for(300ms);
 
   r->set_partitions({"c2"});  // recreates the reader on Cyclone
   EXPECT_EQ(b->counters().snapshot().partition_changes, 1u);
-  std::vector<ft::NeighborState> got;
+  std::vector<ft::Assignment> got;
   // c1's sample received before the switch + c2's history (transient-local).
   ASSERT_TRUE(take_at_least(*b, *r, got, 2));
   ASSERT_TRUE(wait_until(*b, [&] { return r->matched_writers() == 1 && w1->matched_readers() == 0; }));
-  std::set<int> ids;
-  for (const auto& s : got) ids.insert(s.id);
-  EXPECT_EQ(ids, (std::set<int>{1, 2}));
+  std::this_thread::sleep_for(200ms);
+  r->take(got);
+  EXPECT_EQ(pairs(got), (Pairs{{1, 1}, {2, 1}}));
 
-  // Only c2 is heard now.
-  w1->write({1, 2, {}, {}});
-  w2->write({2, 2, {}, {}});
+  // Only c2 is heard now. New keys, so that each writer's history holds an
+  // instance this reader delivered and one it did not.
+  w1->write({3, 2});
+  w2->write({4, 2});
   got.clear();
   ASSERT_TRUE(take_at_least(*b, *r, got, 1));
   std::this_thread::sleep_for(200ms);
   r->take(got);
-  ASSERT_EQ(got.size(), 1u);
-  EXPECT_EQ(got[0].id, 2);
-  EXPECT_EQ(got[0].step, 2u);
+  EXPECT_EQ(pairs(got), (Pairs{{4, 2}}));
 
   // Widening to {c1, c2}: c1's history arrives, but only the part this
   // reader has not delivered yet: (1, 1) came before the first switch, and
-  // c2's history (2, 1), (2, 2) was delivered too. Nothing twice.
+  // c2's history (2, 1), (4, 2) was delivered too. Nothing twice.
   r->set_partitions({"c1", "c2"});
   got.clear();
   ASSERT_TRUE(take_at_least(*b, *r, got, 1));
   std::this_thread::sleep_for(300ms);
   r->take(got);
-  std::multiset<std::pair<int, unsigned>> seen;
-  for (const auto& s : got) seen.insert({s.id, s.step});
-  EXPECT_EQ(seen, (std::multiset<std::pair<int, unsigned>>{{1, 2}})) << "history delivered twice?";
+  EXPECT_EQ(pairs(got), (Pairs{{3, 2}})) << "history delivered twice?";
   EXPECT_EQ(r->matched_writers(), 2);
 
   // New samples from both partitions flow.
-  w1->write({1, 3, {}, {}});
-  w2->write({2, 3, {}, {}});
+  w1->write({1, 3});
+  w2->write({2, 3});
   got.clear();
   ASSERT_TRUE(take_at_least(*b, *r, got, 2));
+  EXPECT_EQ(pairs(got), (Pairs{{1, 3}, {2, 3}}));
+}
+
+// On a best-effort, volatile topic (NeighborState: the cell partitions'
+// traffic): what the reader received before a switch is still handed out,
+// and only the new partition is heard.
+TEST(CycloneDdsParticipant, ReaderSetPartitionsKeepsWhatItReceivedOnBestEffort) {
+  auto a = make(9, "a");
+  auto b = make(9, "b");
+  auto w1 = a->create_writer<ft::NeighborState>({"c1"});
+  auto w2 = a->create_writer<ft::NeighborState>({"c2"});
+  auto r = b->create_reader<ft::NeighborState>({"c1"});
+  ASSERT_TRUE(wait_matched(*b, *r, 1));
+  ASSERT_TRUE(write_until_data(*b, *w1, {1, 1, {1, 0, 0}, {}}));  // received, not taken
+  r->set_partitions({"c2"});
+  ASSERT_TRUE(wait_until(*b, [&] { return r->matched_writers() == 1 && w1->matched_readers() == 0; }));
+  std::vector<ft::NeighborState> got;
+  ASSERT_TRUE(write_until_taken(*b, *w2, *r, {2, 1, {2, 0, 0}, {}}, got,
+                                [](const ft::NeighborState& s) { return s.id == 2; }));
+  for (int i = 0; i < 15; ++i) {  // repeated, so that one lost sample cannot pass for filtering
+    w1->write({1, 2, {}, {}});
+    std::this_thread::sleep_for(20ms);
+  }
+  std::this_thread::sleep_for(300ms);
+  r->take(got);
+  const auto has = [&](int id, unsigned step) {
+    return std::any_of(got.begin(), got.end(), [&](const auto& s) { return s.id == id && s.step == step; });
+  };
+  EXPECT_TRUE(has(1, 1)) << "the sample received before the switch was lost";
+  EXPECT_FALSE(has(1, 2)) << "c1 still heard after the switch to c2";
+  EXPECT_EQ(b->counters().snapshot().partition_changes, 1u);
 }
 
 TEST(CycloneDdsParticipant, WriterSetPartitionsMovesItsSamples) {
@@ -424,74 +519,142 @@ TEST(CycloneDdsParticipant, WriterSetPartitionsMovesItsSamples) {
   EXPECT_EQ(g1.size(), 1u);
 }
 
+// (key, number) of a sample, to compare what a late joiner got.
+using KeyNumbers = std::multiset<std::pair<long long, long long>>;
+std::pair<long long, long long> key_number(const ft::JoinRequest& s) { return {(long long)s.token, s.pid}; }
+std::pair<long long, long long> key_number(const ft::Assignment& s) { return {(long long)s.token, s.id}; }
+std::pair<long long, long long> key_number(const ft::RunConfig& s) { return {0, (long long)s.run_id}; }
+std::pair<long long, long long> key_number(const ft::Body& s) { return {s.id, s.step}; }
+std::pair<long long, long long> key_number(const ft::NeighborState& s) { return {s.id, s.step}; }
+std::pair<long long, long long> key_number(const ft::Control& s) { return {s.id, s.step}; }
+
+// What a late joiner must get of samples written for `keys` at numbers
+// 1..last: the last `depth` per key on a transient-local topic, nothing on a
+// volatile one.
+template <class T>
+KeyNumbers late_history(const std::vector<long long>& keys, long long last) {
+  const ft::TopicQos q = qos_of<T>();
+  KeyNumbers want;
+  if (!q.transient_local) return want;
+  for (long long k : keys)
+    for (long long n = std::max(1LL, last - q.depth + 1); n <= last; ++n) want.insert({k, n});
+  return want;
+}
+
+// What `r` got once matched, `count` samples were in and half a second
+// passed (absence cannot be awaited).
+template <class T>
+KeyNumbers late_taken(ft::Participant& p, ft::Reader<T>& r, std::size_t count) {
+  std::vector<T> got;
+  EXPECT_TRUE(wait_matched(p, r, 1)) << ft::topic_name(ft::TopicTraits<T>::id);
+  take_at_least(p, r, got, count);  // too few shows in the caller's comparison
+  std::this_thread::sleep_for(500ms);
+  r.take(got);
+  KeyNumbers out;
+  for (const T& s : got) out.insert(key_number(s));
+  return out;
+}
+
+// A late joiner gets the last `depth` samples per key of the transient-local
+// topics, and nothing of the volatile ones: the per-step topics (Body,
+// NeighborState, Control) are volatile on Cyclone as topics.hpp says.
 TEST(CycloneDdsParticipant, TransientLocalLateJoinerGetsLastSamplesPerKey) {
+  EXPECT_FALSE(qos_of<ft::Body>().transient_local);
+  EXPECT_FALSE(qos_of<ft::NeighborState>().transient_local);
+  EXPECT_FALSE(qos_of<ft::Control>().transient_local);
   auto a = make(16, "a");
-  auto ws = a->create_writer<ft::NeighborState>();  // depth 2
-  auto wj = a->create_writer<ft::JoinRequest>();    // depth 1
-  auto wc = a->create_writer<ft::RunConfig>();      // unkeyed, depth 1
-  auto wu = a->create_writer<ft::Control>();        // volatile
+  auto wj = a->create_writer<ft::JoinRequest>();
+  auto wa = a->create_writer<ft::Assignment>();
+  auto wc = a->create_writer<ft::RunConfig>();  // unkeyed
+  auto wb = a->create_writer<ft::Body>();
+  auto ws = a->create_writer<ft::NeighborState>();
+  auto wu = a->create_writer<ft::Control>();
+  std::vector<long long> ids, tokens;
+  for (int id = 0; id < 5; ++id) ids.push_back(id), tokens.push_back(100 + id);
   for (unsigned step = 1; step <= 3; ++step) {
     for (int id = 0; id < 5; ++id) {
-      ws->write({id, step, {double(id), double(step), 0}, {}});
       wj->write({static_cast<std::uint64_t>(100 + id), static_cast<std::int32_t>(step), "h"});
+      wa->write({static_cast<std::uint64_t>(100 + id), static_cast<std::int32_t>(step)});
+      wb->write({id, step, 0.1 * step, {double(id), double(step), 0}, {}, {}, {}, 0, 5});
+      ws->write({id, step, {double(id), double(step), 0}, {}});
       wu->write({id, step, {}, 0, 0, {}});
     }
     wc->write({step, "s", "nocom", static_cast<std::int32_t>(step)});
   }
   auto b = make(16, "b");  // late joiner
-  auto rs = b->create_reader<ft::NeighborState>();
   auto rj = b->create_reader<ft::JoinRequest>();
+  auto ra = b->create_reader<ft::Assignment>();
   auto rc = b->create_reader<ft::RunConfig>();
+  auto rb = b->create_reader<ft::Body>();
+  auto rs = b->create_reader<ft::NeighborState>();
   auto ru = b->create_reader<ft::Control>();
+  const KeyNumbers want_j = late_history<ft::JoinRequest>(tokens, 3);
+  const KeyNumbers want_a = late_history<ft::Assignment>(tokens, 3);
+  const KeyNumbers want_c = late_history<ft::RunConfig>({0}, 3);
+  EXPECT_EQ(want_j.size(), 5u * qos_of<ft::JoinRequest>().depth);
+  EXPECT_FALSE(want_c.empty());
+  EXPECT_EQ(late_taken(*b, *rj, want_j.size()), want_j);
+  EXPECT_EQ(late_taken(*b, *ra, want_a.size()), want_a);
+  EXPECT_EQ(late_taken(*b, *rc, want_c.size()), want_c);
+  EXPECT_EQ(late_taken(*b, *rb, 0), late_history<ft::Body>(ids, 3));
+  EXPECT_EQ(late_taken(*b, *rs, 0), late_history<ft::NeighborState>(ids, 3));
+  EXPECT_EQ(late_taken(*b, *ru, 0), late_history<ft::Control>(ids, 3));
+  // ... and the volatile readers do get what is written after they matched.
   std::vector<ft::NeighborState> gs;
-  std::vector<ft::JoinRequest> gj;
-  std::vector<ft::RunConfig> gc;
-  std::vector<ft::Control> gu;
-  ASSERT_TRUE(take_at_least(*b, *rs, gs, 10));
-  ASSERT_TRUE(take_at_least(*b, *rj, gj, 5));
-  ASSERT_TRUE(take_at_least(*b, *rc, gc, 1));
-  ASSERT_TRUE(wait_matched(*b, *ru, 1));
-  std::this_thread::sleep_for(300ms);
-  rs->take(gs), rj->take(gj), rc->take(gc), ru->take(gu);
-  std::multiset<std::pair<int, unsigned>> states;
-  for (const auto& s : gs) states.insert({s.id, s.step});
-  std::multiset<std::pair<int, unsigned>> want;
-  for (int id = 0; id < 5; ++id) want.insert({id, 2}), want.insert({id, 3});
-  EXPECT_EQ(states, want);  // the last 2 per key
-  ASSERT_EQ(gj.size(), 5u);
-  for (const auto& j : gj) EXPECT_EQ(j.pid, 3);  // the last 1 per key
-  ASSERT_EQ(gc.size(), 1u);
-  EXPECT_EQ(gc[0].run_id, 3u);
-  EXPECT_TRUE(gu.empty());  // volatile: nothing from before the match
+  EXPECT_TRUE(write_until_taken(*b, *ws, *rs, {1, 4, {}, {}}, gs, [](const auto& s) { return s.step == 4u; }));
 }
 
 TEST(CycloneDdsParticipant, FiftyKeysKept) {
   auto a = make(17, "a");
   auto b = make(17, "b");
-  auto w = a->create_writer<ft::NeighborState>();
-  auto live = b->create_reader<ft::NeighborState>();
+  // A reliable transient-local topic, one writer with 50 keys (the world's
+  // assignments): the live reader gets each once, a late joiner all 50.
+  auto w = a->create_writer<ft::Assignment>();
+  auto live = b->create_reader<ft::Assignment>();
   ASSERT_TRUE(wait_matched(*a, *w, 1));
-  for (int id = 0; id < 50; ++id) w->write({id, 7, {double(id), 0, 0}, {}});
-  std::vector<ft::NeighborState> got;
+  for (int id = 0; id < 50; ++id) w->write({static_cast<std::uint64_t>(1000 + id), id});
+  std::vector<ft::Assignment> got;
   ASSERT_TRUE(take_at_least(*b, *live, got, 50));
-  std::set<int> ids;
-  for (const auto& s : got) ids.insert(s.id);
-  EXPECT_EQ(ids.size(), 50u);
+  std::set<std::uint64_t> tokens;
+  for (const auto& s : got) tokens.insert(s.token);
+  EXPECT_EQ(tokens.size(), 50u);
+  EXPECT_EQ(got.size(), 50u);
   // ... and a late joiner gets all 50 instances too.
-  auto late = b->create_reader<ft::NeighborState>();
+  auto late = b->create_reader<ft::Assignment>();
   got.clear();
   ASSERT_TRUE(take_at_least(*b, *late, got, 50));
-  ids.clear();
-  for (const auto& s : got) ids.insert(s.id);
-  EXPECT_EQ(ids.size(), 50u);
-  // ... and 50 keys written faster than they are taken are all held.
+  tokens.clear();
+  for (const auto& s : got) tokens.insert(s.token);
+  EXPECT_EQ(tokens.size(), 50u);
+  // The best-effort per-step topics: 50 keys written faster than they are
+  // taken are all held at once. A round writes every key, lets the samples
+  // land and takes once, so a reader that keeps fewer instances cannot pass
+  // by being emptied in between; a round that lost a sample is repeated (at
+  // most 20 rounds).
+  auto sw = a->create_writer<ft::NeighborState>();
+  auto sr = b->create_reader<ft::NeighborState>();
   auto ctl_w = a->create_writer<ft::Control>();
   auto ctl_r = b->create_reader<ft::Control>();
+  ASSERT_TRUE(wait_matched(*a, *sw, 1));
   ASSERT_TRUE(wait_matched(*a, *ctl_w, 1));
-  for (int id = 0; id < 50; ++id) ctl_w->write({id, 1, {}, 0, 0, {}});
-  std::vector<ft::Control> ctl;
-  ASSERT_TRUE(take_at_least(*b, *ctl_r, ctl, 50));
-  EXPECT_EQ(ctl.size(), 50u);
+  std::size_t most_s = 0, most_c = 0;
+  for (int round = 0; round < 20 && (most_s < 50 || most_c < 50); ++round) {
+    for (int id = 0; id < 50; ++id) sw->write({id, 7, {double(id), 0, 0}, {}});
+    for (int id = 0; id < 50; ++id) ctl_w->write({id, 1, {}, 0, 0, {}});
+    b->wait_for_data(1s);
+    std::this_thread::sleep_for(300ms);
+    std::vector<ft::NeighborState> states;
+    std::vector<ft::Control> ctl;
+    sr->take(states);
+    ctl_r->take(ctl);
+    std::set<int> ids_s, ids_c;
+    for (const auto& s : states) ids_s.insert(s.id);
+    for (const auto& c : ctl) ids_c.insert(c.id);
+    most_s = std::max(most_s, ids_s.size());
+    most_c = std::max(most_c, ids_c.size());
+  }
+  EXPECT_EQ(most_s, 50u);
+  EXPECT_EQ(most_c, 50u);
 }
 
 TEST(CycloneDdsParticipant, CountersCountSamplesBytesAndDiscovery) {

@@ -9,7 +9,7 @@
 //
 // Each test uses its own DDS domain (21 + n, n = 0..13; FLOCKTRACK_TEST_DOMAIN_BASE
 // moves the block) so concurrently running suites do not see each other
-// (the process tests use 40..66, the Cyclone DDS tests 10..20, the
+// (the process tests use 40..66, the Cyclone DDS tests 9..20, the
 // conformance suite 74..75, process.isolation.* 80..82).
 // Everything stays on 127.0.0.1 (the backend's default configuration).
 #include <gtest/gtest.h>
