@@ -48,3 +48,4 @@ flocktrack_process_test(process.rogue_participant rogue_participant.sh process 9
 flocktrack_process_test(slow.paper_sine_120 paper_sine.sh slow 3600 66 ${first_dds} 120)
 include(${CMAKE_CURRENT_SOURCE_DIR}/wire_bytes.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/isolation.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/lockstep_faults.cmake)

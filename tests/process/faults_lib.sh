@@ -73,7 +73,7 @@ wait_exit() {
 # Steps the run in DIR has done (metrics.csv: a header, then a row per step).
 run_steps() {
   local n
-  n=$(wc -l < "$1/metrics.csv" 2> /dev/null || echo 0)
+  n=$( { wc -l < "$1/metrics.csv"; } 2> /dev/null || echo 0)
   echo $((n > 1 ? n - 1 : 0))
 }
 run_reached() { [ "$(run_steps "$1")" -ge "$2" ]; }
