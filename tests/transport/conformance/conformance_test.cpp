@@ -10,7 +10,10 @@
 // Cyclone DDS in a build with both); no other test in tests/ uses 74..76, and
 // with the default 130 participants a domain must be below 83 (RTPS ports).
 // The cases of one vendor share its domain, so ctest runs them one at a time
-// (RESOURCE_LOCK in CMakeLists.txt).
+// (RESOURCE_LOCK in CMakeLists.txt), and each holds a DomainLease on it, so
+// a launcher that looks for a free domain meanwhile does not take it.
+// Every endpoint is on a subtopic named after this process (ft_state_p<pid>,
+// ...), so tests of other builds on the same domain are never matched.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -20,12 +23,15 @@
 #include <iostream>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <thread>
+#include <unistd.h>
 #include <vector>
 
 #include "flocktrack/inprocess/inprocess_participant.hpp"
 #include "flocktrack/transport/backend.hpp"
+#include "flocktrack/transport/domain_lease.hpp"
 #include "flocktrack/transport/participant.hpp"
 #include "flocktrack/transport/serialized_size.hpp"
 #include "topic_samples.hpp"
@@ -101,11 +107,32 @@ class Conformance : public ::testing::TestWithParam<std::string> {
     config.name = "conformance-" + name;
     if (!dds()) return fi::create_inprocess_participant(bus_, config);
     config.domain_id = dds_domain(GetParam());
+    if (!lease_) lease_ = ft::DomainLease::claim(config.domain_id);
     return ft::create_participant(GetParam(), config);
   }
 
-  // In process `done` must hold at once; on DDS it may take up to `timeout`.
-  bool eventually(const std::function<bool()>& done, std::chrono::milliseconds timeout = 10s) const {
+  // Endpoints on a subtopic of this process's own, so that no other process
+  // on the same DDS domain (another build's tests, say) is ever matched.
+  std::string isolated(const std::string& subtopic) const {
+    std::string name = "p";
+    name.append(std::to_string(::getpid()));
+    if (!subtopic.empty()) name.append("_").append(subtopic);
+    return name;
+  }
+  template <class T>
+  std::unique_ptr<ft::Writer<T>> writer(ft::Participant& p, const ft::Partitions& partitions = {},
+                                        const std::string& subtopic = {}) const {
+    return p.create_writer<T>(partitions, isolated(subtopic));
+  }
+  template <class T>
+  std::unique_ptr<ft::Reader<T>> reader(ft::Participant& p, const ft::Partitions& partitions = {},
+                                        const std::string& subtopic = {}) const {
+    return p.create_reader<T>(partitions, isolated(subtopic));
+  }
+
+  // In process `done` must hold at once; on DDS it may take up to `timeout`
+  // (generous: the machine may be busy with other runs).
+  bool eventually(const std::function<bool()>& done, std::chrono::milliseconds timeout = 20s) const {
     if (!dds()) return done();
     const auto deadline = std::chrono::steady_clock::now() + timeout;
     while (!done()) {
@@ -151,6 +178,7 @@ class Conformance : public ::testing::TestWithParam<std::string> {
   }
 
   fi::Bus bus_;
+  std::optional<ft::DomainLease> lease_;  // DDS only; released after the test body's participants
 };
 
 TEST_P(Conformance, VendorIsTheBackend) {
@@ -161,8 +189,8 @@ TEST_P(Conformance, VendorIsTheBackend) {
 TEST_P(Conformance, EveryTopicRoundTripsFieldByField) {
   auto a = make("a"), b = make("b");
   for_each_topic([&]<class T>() {
-    auto w = a->create_writer<T>();
-    auto r = b->create_reader<T>();
+    auto w = writer<T>(*a);
+    auto r = reader<T>(*b);
     ASSERT_TRUE(matched(*w, 1) && matched(*r, 1)) << name_of<T>();
     const T sent = flocktrack::testing::rich_sample<T>();
     w->write(sent);
@@ -174,9 +202,9 @@ TEST_P(Conformance, EveryTopicRoundTripsFieldByField) {
 
 TEST_P(Conformance, ReadersOfTheWritersOwnParticipantReceiveToo) {
   auto a = make("a"), b = make("b");
-  auto w = a->create_writer<ft::NeighborState>();
-  auto own = a->create_reader<ft::NeighborState>();
-  auto other = b->create_reader<ft::NeighborState>();
+  auto w = writer<ft::NeighborState>(*a);
+  auto own = reader<ft::NeighborState>(*a);
+  auto other = reader<ft::NeighborState>(*b);
   ASSERT_TRUE(matched(*w, 2) && matched(*own, 1) && matched(*other, 1));
   w->write(sample<ft::NeighborState>(1, 1));
   EXPECT_EQ(take(*a, *own, 1).size(), 1u);
@@ -185,12 +213,12 @@ TEST_P(Conformance, ReadersOfTheWritersOwnParticipantReceiveToo) {
 
 TEST_P(Conformance, PartitionsFilterAndEmptyIsTheDefaultPartition) {
   auto a = make("a"), b = make("b");
-  auto w = a->create_writer<ft::NeighborState>({"c1"});
-  auto r1 = b->create_reader<ft::NeighborState>({"c1"});
-  auto r012 = b->create_reader<ft::NeighborState>({"c0", "c1", "c2"});
-  auto r2 = b->create_reader<ft::NeighborState>({"c2"});
-  auto rdefault = b->create_reader<ft::NeighborState>();
-  auto wdefault = a->create_writer<ft::NeighborState>();
+  auto w = writer<ft::NeighborState>(*a, {"c1"});
+  auto r1 = reader<ft::NeighborState>(*b, {"c1"});
+  auto r012 = reader<ft::NeighborState>(*b, {"c0", "c1", "c2"});
+  auto r2 = reader<ft::NeighborState>(*b, {"c2"});
+  auto rdefault = reader<ft::NeighborState>(*b);
+  auto wdefault = writer<ft::NeighborState>(*a);
   ASSERT_TRUE(matched(*w, 2) && matched(*r1, 1) && matched(*r012, 1));
   ASSERT_TRUE(matched(*wdefault, 1) && matched(*rdefault, 1));
   settle();
@@ -209,10 +237,10 @@ TEST_P(Conformance, PartitionsFilterAndEmptyIsTheDefaultPartition) {
 
 TEST_P(Conformance, SubtopicsAreSeparateTopics) {
   auto a = make("a"), b = make("b");
-  auto w = a->create_writer<ft::NeighborState>({}, "r0_0");
-  auto same = b->create_reader<ft::NeighborState>({}, "r0_0");
-  auto other = b->create_reader<ft::NeighborState>({}, "r1_0");
-  auto base = b->create_reader<ft::NeighborState>();
+  auto w = writer<ft::NeighborState>(*a, {}, "r0_0");
+  auto same = reader<ft::NeighborState>(*b, {}, "r0_0");
+  auto other = reader<ft::NeighborState>(*b, {}, "r1_0");
+  auto base = reader<ft::NeighborState>(*b);
   ASSERT_TRUE(matched(*w, 1) && matched(*same, 1));
   settle();
   EXPECT_EQ(w->matched_readers(), 1);
@@ -229,9 +257,9 @@ TEST_P(Conformance, SubtopicsAreSeparateTopics) {
 TEST_P(Conformance, AReaderKeepsTheLastDepthSamplesPerInstanceForEveryTopic) {
   auto a = make("a"), b = make("b");
   for_each_topic([&]<class T>() {
-    auto w = a->create_writer<T>();
-    auto r = b->create_reader<T>();
-    auto probe = b->create_reader<T>();
+    auto w = writer<T>(*a);
+    auto r = reader<T>(*b);
+    auto probe = reader<T>(*b);
     ASSERT_TRUE(matched(*w, 2) && matched(*r, 1) && matched(*probe, 1)) << name_of<T>();
     const auto written = rounds(3, qos_of<T>().depth + 2);
     write_all(*w, written);
@@ -250,10 +278,10 @@ TEST_P(Conformance, ALateReaderGetsTheHistoryOnlyOnTransientLocalTopics) {
       std::cout << name_of<T>() << ": best-effort transient-local history is not checked on DDS\n";
       return;
     }
-    auto w = a->create_writer<T>();
+    auto w = writer<T>(*a);
     const auto written = rounds(3, q.depth + 2);
     write_all(*w, written);
-    auto late = b->create_reader<T>();
+    auto late = reader<T>(*b);
     ASSERT_TRUE(matched(*late, 1)) << name_of<T>();
     const auto want = q.transient_local ? kept<T>(written) : std::vector<KeySeq>{};
     EXPECT_EQ(sorted(key_seqs(take(*b, *late, want.size()))), want) << name_of<T>();
@@ -267,15 +295,15 @@ TEST_P(Conformance, ALateReaderGetsTheHistoryOnlyOnTransientLocalTopics) {
 TEST_P(Conformance, ADestroyedWriterTakesItsHistoryButNotWhatReadersHold) {
   auto a = make("a"), b = make("b");
   for_each_topic([&]<class T>() {
-    auto w = a->create_writer<T>();
-    auto early = b->create_reader<T>();
-    auto probe = b->create_reader<T>();
+    auto w = writer<T>(*a);
+    auto early = reader<T>(*b);
+    auto probe = reader<T>(*b);
     ASSERT_TRUE(matched(*w, 2) && matched(*early, 1) && matched(*probe, 1)) << name_of<T>();
     w->write(sample<T>(1, 1));
     ASSERT_TRUE(arrived(*b, *probe, 1)) << name_of<T>();
     w.reset();
     ASSERT_TRUE(matched(*early, 0)) << name_of<T>();
-    auto late = b->create_reader<T>();
+    auto late = reader<T>(*b);
     settle();
     std::vector<T> got;
     late->take(got);
@@ -297,10 +325,10 @@ TEST_P(Conformance, AReaderMovingPartitionsGetsEachWritersHistoryOnce) {
     const ft::TopicQos q = qos_of<T>();
     if (!q.keyed || (dds() && q.transient_local && !q.reliable)) return;
     const bool tl = q.transient_local;
-    auto w1 = a->create_writer<T>({"c1"});
-    auto w2 = a->create_writer<T>({"c2"});
-    auto r = b->create_reader<T>({"c1"});
-    auto probe = b->create_reader<T>({"c1"});
+    auto w1 = writer<T>(*a, {"c1"});
+    auto w2 = writer<T>(*a, {"c2"});
+    auto r = reader<T>(*b, {"c1"});
+    auto probe = reader<T>(*b, {"c1"});
     ASSERT_TRUE(matched(*w1, 2) && matched(*r, 1) && matched(*probe, 1)) << name_of<T>();
     w1->write(sample<T>(1, 1));
     w2->write(sample<T>(2, 1));
@@ -333,9 +361,9 @@ TEST_P(Conformance, AReaderMovingPartitionsGetsEachWritersHistoryOnce) {
 TEST_P(Conformance, AWriterMovingPartitionsReachesItsNewReadersOnly) {
   auto a = make("a"), b = make("b");
   for_each_topic([&]<class T>() {
-    auto w = a->create_writer<T>({"a1"});
-    auto r1 = b->create_reader<T>({"a1"});
-    auto r2 = b->create_reader<T>({"a2"});
+    auto w = writer<T>(*a, {"a1"});
+    auto r1 = reader<T>(*b, {"a1"});
+    auto r2 = reader<T>(*b, {"a2"});
     ASSERT_TRUE(matched(*w, 1) && matched(*r1, 1)) << name_of<T>();
     w->write(sample<T>(1, 1));
     std::vector<T> got1 = take(*b, *r1, 1);
@@ -362,8 +390,8 @@ TEST_P(Conformance, AWriterMovingPartitionsKeepsItsHistoryForItsNewReaders) {
   for_each_topic([&]<class T>() {
     if (!(qos_of<T>().transient_local && qos_of<T>().reliable)) return;
     ++checked;
-    auto w = a->create_writer<T>({"a1"});
-    auto r2 = b->create_reader<T>({"a2"});
+    auto w = writer<T>(*a, {"a1"});
+    auto r2 = reader<T>(*b, {"a2"});
     w->write(sample<T>(1, 1));
     w->set_partitions({"a2"});
     ASSERT_TRUE(matched(*r2, 1)) << name_of<T>();
@@ -375,14 +403,14 @@ TEST_P(Conformance, AWriterMovingPartitionsKeepsItsHistoryForItsNewReaders) {
 TEST_P(Conformance, MatchesAreCountedAndEachIsOneDiscoveryEventPerSide) {
   auto a = make("a"), b = make("b");
   auto events = [](const ft::Participant& p) { return p.counters().snapshot().discovery_events; };
-  auto w = a->create_writer<ft::Control>();
-  auto r1 = b->create_reader<ft::Control>();
+  auto w = writer<ft::Control>(*a);
+  auto r1 = reader<ft::Control>(*b);
   ASSERT_TRUE(matched(*w, 1) && matched(*r1, 1));
   ASSERT_TRUE(eventually([&] { return events(*a) >= 1 && events(*b) >= 1; }));
   settle();
   EXPECT_EQ(events(*a), 1u);
   EXPECT_EQ(events(*b), 1u);
-  auto r2 = b->create_reader<ft::Control>();
+  auto r2 = reader<ft::Control>(*b);
   ASSERT_TRUE(matched(*w, 2) && matched(*r2, 1));
   ASSERT_TRUE(eventually([&] { return events(*a) >= 2 && events(*b) >= 2; }));
   r1.reset();  // the writer's side sees the unmatch
@@ -394,8 +422,8 @@ TEST_P(Conformance, MatchesAreCountedAndEachIsOneDiscoveryEventPerSide) {
 
 TEST_P(Conformance, CountersCountSamplesBytesAndPartitionChanges) {
   auto a = make("a"), b = make("b");
-  auto w = a->create_writer<ft::Control>();
-  auto r = b->create_reader<ft::Control>();
+  auto w = writer<ft::Control>(*a);
+  auto r = reader<ft::Control>(*b);
   ASSERT_TRUE(matched(*w, 1) && matched(*r, 1));
   const auto before_a = a->counters().snapshot(), before_b = b->counters().snapshot();
   std::uint64_t bytes = 0;
@@ -421,8 +449,8 @@ TEST_P(Conformance, CountersCountSamplesBytesAndPartitionChanges) {
 
 TEST_P(Conformance, ADeliveryWakesTheReadersParticipant) {
   auto a = make("a"), b = make("b");
-  auto w = a->create_writer<ft::RunStatus>();
-  auto r = b->create_reader<ft::RunStatus>();
+  auto w = writer<ft::RunStatus>(*a);
+  auto r = reader<ft::RunStatus>(*b);
   ASSERT_TRUE(matched(*w, 1) && matched(*r, 1));
   if (!dds()) {
     EXPECT_FALSE(b->wait_for_data(0ms));  // DDS may wake spuriously (the interface allows it)
@@ -440,14 +468,14 @@ TEST_P(Conformance, FiftyInstancesOfEveryKeyedTopicAreKept) {
   for_each_topic([&]<class T>() {
     const ft::TopicQos q = qos_of<T>();
     if (!q.keyed) return;
-    auto w = a->create_writer<T>();
-    auto live = b->create_reader<T>();
+    auto w = writer<T>(*a);
+    auto live = reader<T>(*b);
     ASSERT_TRUE(matched(*w, 1) && matched(*live, 1)) << name_of<T>();
     const auto written = rounds(50, 1);
     write_all(*w, written);
     EXPECT_EQ(sorted(key_seqs(take(*b, *live, 50))), written) << name_of<T>();
     if (!q.transient_local || (dds() && !q.reliable)) return;
-    auto late = b->create_reader<T>();
+    auto late = reader<T>(*b);
     EXPECT_EQ(sorted(key_seqs(take(*b, *late, 50))), written) << name_of<T>();
   });
 }
@@ -457,8 +485,8 @@ TEST_P(Conformance, BestEffortTopicsLoseWhatTheLossModelSaysAndReliableOnesNothi
   bus_.set_loss(fi::LossModel{0.0, 1, [](const fi::DeliveryInfo& d) { return d.sample_index % 2 == 0; }});
   auto a = make("a"), b = make("b");
   for_each_topic([&]<class T>() {
-    auto w = a->create_writer<T>();
-    auto r = b->create_reader<T>();
+    auto w = writer<T>(*a);
+    auto r = reader<T>(*b);
     const auto written = rounds(4, 1);  // four keys, indices 0..3
     write_all(*w, written);
     const auto want = qos_of<T>().reliable ? kept<T>(written) : kept<T>({{2, 1}, {4, 1}});
