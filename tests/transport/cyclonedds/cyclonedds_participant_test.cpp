@@ -6,8 +6,9 @@
 // until the reader has it (bounded), as the nodes repeat what a step lacks.
 //
 // Every test case has its own domain id (9..20) so that test cases run in
-// parallel by ctest, and concurrent tests of other backends (Fast DDS 21..34,
-// process tests 40..66), never meet.
+// parallel by ctest, and concurrent tests of other backends (Fast DDS 21..35,
+// process tests 40..66), never meet; each holds a DomainLease on it
+// (TestDomain) so that launchers claiming a free domain pass it by.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -31,6 +32,7 @@
 #include <vector>
 
 #include "flocktrack/cyclonedds/cyclonedds_participant.hpp"
+#include "flocktrack/transport/domain_lease.hpp"
 #include "flocktrack/transport/participant.hpp"
 
 namespace ft = flocktrack::transport;
@@ -51,6 +53,19 @@ ft::ParticipantConfig config(int domain, const std::string& name) {
 std::unique_ptr<ft::Participant> make(int domain, const std::string& name) {
   return ft::create_cyclonedds_participant(config(domain, name));
 }
+
+// A test's domain, claimed for the test's lifetime as a launcher claims one
+// (DomainLease): a `flocktrack run` started meanwhile picks another, and a
+// run (or a second copy of this suite) already on it is named, instead of
+// failing discovery in a confusing way.
+class TestDomain {
+ public:
+  explicit TestDomain(int domain) : lease_(ft::DomainLease::claim(domain)) {}
+  operator int() const { return lease_.domain(); }
+
+ private:
+  ft::DomainLease lease_;
+};
 
 // Polls pred, waking on data, until it holds or timeout passes.
 bool wait_until(ft::Participant& p, const std::function<bool()>& pred, std::chrono::milliseconds timeout = 10s) {
@@ -329,8 +344,9 @@ TEST(CycloneDdsConfig, ContainerModeUsesGivenPeersAndInterface) {
 // 0.10 binds its receive sockets to the wildcard by itself: bind_pin.hpp),
 // none IPv6, and discovery still works over loopback.
 TEST(CycloneDdsParticipant, DefaultModeBindsOnlyLoopback) {
-  auto a = make(11, "a");
-  auto b = make(11, "b");
+  const TestDomain d(11);
+  auto a = make(d, "a");
+  auto b = make(d, "b");
   auto w = a->create_writer<ft::NeighborState>();
   auto r = b->create_reader<ft::NeighborState>();
   ASSERT_TRUE(wait_matched(*a, *w, 1));
@@ -368,7 +384,7 @@ TEST(CycloneDdsParticipant, DefaultModeBindsOnlyLoopback) {
 }
 
 TEST(CycloneDdsParticipant, EveryTopicRoundTripsThroughAnotherProcess) {
-  const int domain = 12;
+  const TestDomain domain(12);
   Child child(domain);
   ASSERT_GT(child.pid(), 0);
   auto p = make(domain, "test");
@@ -382,8 +398,9 @@ TEST(CycloneDdsParticipant, EveryTopicRoundTripsThroughAnotherProcess) {
 }
 
 TEST(CycloneDdsParticipant, PartitionsFilter) {
-  auto a = make(13, "a");
-  auto b = make(13, "b");
+  const TestDomain d(13);
+  auto a = make(d, "a");
+  auto b = make(d, "b");
   auto w = a->create_writer<ft::NeighborState>({"c1"});
   auto r1 = b->create_reader<ft::NeighborState>({"c1"});
   auto r12 = b->create_reader<ft::NeighborState>({"c0", "c1", "c2"});
@@ -417,8 +434,9 @@ std::multiset<std::pair<std::uint64_t, std::int32_t>> pairs(const std::vector<ft
 TEST(CycloneDdsParticipant, ReaderSetPartitionsSwitchesAndKeepsWhatItReceived) {
   using Pairs = std::multiset<std::pair<std::uint64_t, std::int32_t>>;
   ASSERT_TRUE(qos_of<ft::Assignment>().transient_local);
-  auto a = make(14, "a");
-  auto b = make(14, "b");
+  const TestDomain d(14);
+  auto a = make(d, "a");
+  auto b = make(d, "b");
   auto w1 = a->create_writer<ft::Assignment>({"c1"});
   auto w2 = a->create_writer<ft::Assignment>({"c2"});
   auto r = b->create_reader<ft::Assignment>({"c1"});
@@ -472,8 +490,9 @@ TEST(CycloneDdsParticipant, ReaderSetPartitionsSwitchesAndKeepsWhatItReceived) {
 // traffic): what the reader received before a switch is still handed out,
 // and only the new partition is heard.
 TEST(CycloneDdsParticipant, ReaderSetPartitionsKeepsWhatItReceivedOnBestEffort) {
-  auto a = make(9, "a");
-  auto b = make(9, "b");
+  const TestDomain d(9);
+  auto a = make(d, "a");
+  auto b = make(d, "b");
   auto w1 = a->create_writer<ft::NeighborState>({"c1"});
   auto w2 = a->create_writer<ft::NeighborState>({"c2"});
   auto r = b->create_reader<ft::NeighborState>({"c1"});
@@ -499,8 +518,9 @@ TEST(CycloneDdsParticipant, ReaderSetPartitionsKeepsWhatItReceivedOnBestEffort) 
 }
 
 TEST(CycloneDdsParticipant, WriterSetPartitionsMovesItsSamples) {
-  auto a = make(15, "a");
-  auto b = make(15, "b");
+  const TestDomain d(15);
+  auto a = make(d, "a");
+  auto b = make(d, "b");
   auto w = a->create_writer<ft::Body>({"a1"});
   auto r1 = b->create_reader<ft::Body>({"a1"});
   auto r2 = b->create_reader<ft::Body>({"a2"});
@@ -562,7 +582,8 @@ TEST(CycloneDdsParticipant, TransientLocalLateJoinerGetsLastSamplesPerKey) {
   EXPECT_FALSE(qos_of<ft::Body>().transient_local);
   EXPECT_FALSE(qos_of<ft::NeighborState>().transient_local);
   EXPECT_FALSE(qos_of<ft::Control>().transient_local);
-  auto a = make(16, "a");
+  const TestDomain d(16);
+  auto a = make(d, "a");
   auto wj = a->create_writer<ft::JoinRequest>();
   auto wa = a->create_writer<ft::Assignment>();
   auto wc = a->create_writer<ft::RunConfig>();  // unkeyed
@@ -581,7 +602,7 @@ TEST(CycloneDdsParticipant, TransientLocalLateJoinerGetsLastSamplesPerKey) {
     }
     wc->write({step, "s", "nocom", static_cast<std::int32_t>(step)});
   }
-  auto b = make(16, "b");  // late joiner
+  auto b = make(d, "b");  // late joiner
   auto rj = b->create_reader<ft::JoinRequest>();
   auto ra = b->create_reader<ft::Assignment>();
   auto rc = b->create_reader<ft::RunConfig>();
@@ -605,8 +626,9 @@ TEST(CycloneDdsParticipant, TransientLocalLateJoinerGetsLastSamplesPerKey) {
 }
 
 TEST(CycloneDdsParticipant, FiftyKeysKept) {
-  auto a = make(17, "a");
-  auto b = make(17, "b");
+  const TestDomain d(17);
+  auto a = make(d, "a");
+  auto b = make(d, "b");
   // A reliable transient-local topic, one writer with 50 keys (the world's
   // assignments): the live reader gets each once, a late joiner all 50.
   auto w = a->create_writer<ft::Assignment>();
@@ -658,8 +680,9 @@ TEST(CycloneDdsParticipant, FiftyKeysKept) {
 }
 
 TEST(CycloneDdsParticipant, CountersCountSamplesBytesAndDiscovery) {
-  auto a = make(18, "a");
-  auto b = make(18, "b");
+  const TestDomain d(18);
+  auto a = make(d, "a");
+  auto b = make(d, "b");
   EXPECT_EQ(a->vendor(), "cyclonedds");
   auto w = a->create_writer<ft::JoinRequest>();
   auto r = b->create_reader<ft::JoinRequest>();
@@ -692,7 +715,8 @@ TEST(CycloneDdsParticipant, CountersCountSamplesBytesAndDiscovery) {
 }
 
 TEST(CycloneDdsParticipant, WaitForDataTimesOutWithoutData) {
-  auto a = make(19, "a");
+  const TestDomain d(19);
+  auto a = make(d, "a");
   auto r = a->create_reader<ft::RunStatus>();
   const auto t0 = std::chrono::steady_clock::now();
   EXPECT_FALSE(a->wait_for_data(100ms));
@@ -703,7 +727,7 @@ TEST(CycloneDdsParticipant, WaitForDataTimesOutWithoutData) {
 
 TEST(CycloneDdsParticipant, TwoParticipantsAcrossProcessesMatchForEveryEndpointKind) {
   // matched_readers()/matched_writers() through the wire, with partitions.
-  const int domain = 20;
+  const TestDomain domain(20);
   Child child(domain);
   auto p = make(domain, "test");
   auto w = p->create_writer<ft::Body>({"ping"});

@@ -7,10 +7,12 @@
 // The tests read topic_qos(): a sample on a best-effort topic is written
 // until the reader has it (bounded), as the nodes repeat what a step lacks.
 //
-// Each test uses its own DDS domain (21 + n, n = 0..13; FLOCKTRACK_TEST_DOMAIN_BASE
+// Each test uses its own DDS domain (21 + n, n = 0..14; FLOCKTRACK_TEST_DOMAIN_BASE
 // moves the block) so concurrently running suites do not see each other
 // (the process tests use 40..66, the Cyclone DDS tests 9..20, the
-// conformance suite 74..75, process.isolation.* 80..82).
+// conformance suite 74..75, process.isolation.* 80..82), and holds a
+// DomainLease on it (TestDomain) so that launchers claiming a free domain
+// pass it by.
 // Everything stays on 127.0.0.1 (the backend's default configuration).
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -34,6 +36,7 @@
 #include <vector>
 
 #include "flocktrack/fastdds/fastdds_participant.hpp"
+#include "flocktrack/transport/domain_lease.hpp"
 #include "flocktrack/transport/domain_ports.hpp"
 #include "flocktrack/transport/participant.hpp"
 #include "flocktrack/transport/serialized_size.hpp"
@@ -97,6 +100,19 @@ int test_domain(int n) {
   if (const char* v = std::getenv("FLOCKTRACK_TEST_DOMAIN_BASE")) base = std::atoi(v);
   return base + n;
 }
+
+// Domain test_domain(n), claimed for the test's lifetime as a launcher claims
+// one (DomainLease): a `flocktrack run` started meanwhile picks another, and
+// a run (or a second copy of this suite) already on it is named, instead of
+// failing discovery in a confusing way.
+class TestDomain {
+ public:
+  explicit TestDomain(int n) : lease_(ft::DomainLease::claim(test_domain(n))) {}
+  operator int() const { return lease_.domain(); }
+
+ private:
+  ft::DomainLease lease_;
+};
 
 std::unique_ptr<ft::Participant> make(int domain, const std::string& name) {
   ft::ParticipantConfig c;
@@ -230,12 +246,13 @@ void expect_round_trip(int domain, const T& sent, const std::function<void(const
 }  // namespace
 
 TEST(FastddsParticipant, VendorName) {
-  auto a = make(test_domain(0), "vendor");
+  const TestDomain d(0);
+  auto a = make(d, "vendor");
   EXPECT_EQ(a->vendor(), "fastdds");
 }
 
 TEST(FastddsParticipant, EveryTopicRoundTripsFieldByField) {
-  const int d = test_domain(1);
+  const TestDomain d(1);
   {
     ft::JoinRequest m{0xFEDCBA9876543210ull, -12345, "host-\xc3\xa9-name"};
     expect_round_trip<ft::JoinRequest>(d, m, [](const auto& s, const auto& g) {
@@ -417,19 +434,21 @@ void check_recreation_keeps_received_samples(int d) {
 // Assignment: reliable, transient-local. NeighborState: best-effort,
 // volatile (topics.hpp); each on its own pair of participants.
 TEST(FastddsParticipant, PartitionsFilterAndChangeLive) {
-  check_partitions_filter_and_change_live<ft::Assignment>(test_domain(2));
-  check_partitions_filter_and_change_live<ft::NeighborState>(test_domain(2));
+  const TestDomain d(2);
+  check_partitions_filter_and_change_live<ft::Assignment>(d);
+  check_partitions_filter_and_change_live<ft::NeighborState>(d);
 }
 
 // recreate=1 (set by the launcher for runs with Cyclone DDS agents): a
 // partition change deletes and recreates the endpoint.
 TEST(FastddsParticipant, PartitionChangeByRecreationKeepsReceivedSamples) {
-  check_recreation_keeps_received_samples<ft::Assignment>(test_domain(9));
-  check_recreation_keeps_received_samples<ft::NeighborState>(test_domain(9));
+  const TestDomain d(9);
+  check_recreation_keeps_received_samples<ft::Assignment>(d);
+  check_recreation_keeps_received_samples<ft::NeighborState>(d);
 }
 
 TEST(FastddsParticipant, TransientLocalLateJoinerGetsLastSamplePerKey) {
-  const int d = test_domain(3);
+  const TestDomain d(3);
   auto a = make(d, "tl-a");
   auto w = a->create_writer<ft::Assignment>();  // depth 1, keyed by token
   w->write({1, 100});
@@ -461,7 +480,7 @@ TEST(FastddsParticipant, TransientLocalLateJoinerGetsLastSamplePerKey) {
 }
 
 TEST(FastddsParticipant, CountersCountSentAndReceived) {
-  const int d = test_domain(4);
+  const TestDomain d(4);
   auto a = make(d, "cnt-a");
   auto b = make(d, "cnt-b");
   auto w = a->create_writer<ft::Control>();
@@ -490,7 +509,7 @@ TEST(FastddsParticipant, CountersCountSentAndReceived) {
 }
 
 TEST(FastddsParticipant, KeyedTopicKeepsFiftyInstances) {
-  const int d = test_domain(5);
+  const TestDomain d(5);
   auto a = make(d, "keys-a");
   auto b = make(d, "keys-b");
   // The per-step topics (best-effort): 50 writers, one key each (agents'
@@ -577,7 +596,7 @@ void check_late_reader(ft::Participant& a, ft::Participant& b, const T& sample) 
 // The per-step topics (Body, NeighborState, Control) are volatile on Fast DDS
 // as topics.hpp says, and the set-up topics transient-local.
 TEST(FastddsParticipant, LateReadersGetHistoryOnlyOnTransientLocalTopics) {
-  const int d = test_domain(13);
+  const TestDomain d(13);
   auto a = make(d, "late-a");
   auto b = make(d, "late-b");
   EXPECT_FALSE(qos_of<ft::Body>().transient_local);
@@ -599,7 +618,8 @@ TEST(FastddsParticipant, LateReadersGetHistoryOnlyOnTransientLocalTopics) {
 }
 
 TEST(FastddsParticipant, DefaultConfigBindsOnlyLoopback) {
-  auto a = make(test_domain(6), "bind-check");
+  const TestDomain d(6);
+  auto a = make(d, "bind-check");
   auto w = a->create_writer<ft::NeighborState>();
   // Every UDP socket of this process must be bound to 127.0.0.1.
   FILE* f = std::fopen("/proc/net/udp", "r");
@@ -636,7 +656,7 @@ TEST(FastddsParticipant, DefaultConfigBindsOnlyLoopback) {
 // Same process = Fast DDS intra-process delivery, which skips serialization.
 // This test forks+execs a writer process so the samples cross UDP for real.
 TEST(FastddsParticipant, SamplesCrossProcessesSerialized) {
-  const int d = test_domain(8);
+  const TestDomain d(8);
   auto b = make(d, "xproc-reader");
   auto rc = b->create_reader<ft::RunConfig>();
   auto rb = b->create_reader<ft::Body>();
@@ -706,7 +726,7 @@ TEST(FastddsParticipant, IndexLockFileIsSafeAndRemoved) {
   TempDir dir;
   ::setenv("FLOCKTRACK_FASTDDS_TUNING", ("id_dir=" + dir.path()).c_str(), 1);
   const mode_t old_umask = ::umask(0);
-  const int d = test_domain(10);
+  const TestDomain d(10);
   {
     auto a = make(d, "lock-a");
     auto b = make(d, "lock-b");
@@ -730,7 +750,7 @@ TEST(FastddsDiscoveryServer, LeavesNoXmlBehind) {
   const char* old_tmp = std::getenv("TMPDIR");
   const std::string saved = old_tmp ? old_tmp : "";
   ::setenv("TMPDIR", dir.path().c_str(), 1);
-  const int d = test_domain(11);
+  const TestDomain d(14);
   const pid_t server = ft::fastdds::start_discovery_server("127.0.0.1", ft::domain_ports::discovery_server_port(d));
   const auto while_running = dir.files("flocktrack-fastdds-server-");
   ft::fastdds::stop_discovery_server(server);
@@ -763,7 +783,9 @@ TEST(FastddsParticipant, DomainPlanIsEnforced) {
 // first indices and the two matched. The prober is a child process (Fast DDS
 // allows one participant id per process, whatever the domain).
 TEST(FastddsParticipant, AdjacentDomainsNeverMeet) {
-  const int d = test_domain(12);
+  const TestDomain d(12);
+  const TestDomain below(11);  // the prober's: d - 1
+  ASSERT_EQ(below, d - 1);
   auto here = make(d, "here");
   auto r = here->create_reader<ft::RunConfig>();
   const pid_t child = ::fork();
