@@ -14,8 +14,12 @@
 //
 // Everything is bounded in time; children are killed by PID.
 //
-//   cyclonedds_discovery_probe --n 120 [--domain 170] [--stagger-ms 0]
+//   cyclonedds_discovery_probe --n 120 [--domain D] [--stagger-ms 0]
 //       [--timeout-s 60] [--round-s 5] [--cell-size 10] [--xml '<CycloneDDS>..']
+//
+// The parent claims its DDS domain as `flocktrack run` does (DomainLease:
+// --domain D, else a free one of 1..82), so a probe never shares one with a
+// run or another probe; the children join it.
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
@@ -34,11 +38,13 @@
 #include <memory>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include "flocktrack/cyclonedds/cyclonedds_participant.hpp"
+#include "flocktrack/transport/domain_lease.hpp"
 #include "flocktrack/transport/participant.hpp"
 
 namespace ft = flocktrack::transport;
@@ -49,7 +55,7 @@ namespace {
 
 struct Options {
   int n = 30;
-  int domain = 170;
+  int domain = -1;  // parent: -1 claims a free one; children always get it
   int stagger_ms = 0;
   int timeout_s = 60;
   int round_s = 5;
@@ -612,7 +618,13 @@ int main(int argc, char** argv) {
     if (o.role == "world") return run_world(o);
     char self[4096] = {};
     const ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
+    const ft::DomainLease lease = o.domain < 0 ? ft::DomainLease::claim_free(ft::DomainLease::guess_for(getpid()))
+                                               : ft::DomainLease::claim(o.domain);
+    o.domain = lease.domain();
     return run_parent(o, n > 0 ? std::string(self, n) : std::string(argv[0]));
+  } catch (const std::invalid_argument& e) {  // a bad --domain, named in the message
+    std::fprintf(stderr, "probe: %s\n", e.what());
+    return 2;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "%s %d: %s\n", o.role.empty() ? "probe" : o.role.c_str(), o.id, e.what());
     return 3;

@@ -26,20 +26,18 @@ def main():
     ap.add_argument("--steps", type=int, default=300)
     ap.add_argument("--single-steps", type=int, default=100, help="steps for Single-CoM at n > 60 (all-to-all is slow)")
     ap.add_argument("--dds", default="fastdds")
-    ap.add_argument("--domain", type=int, default=150)
+    ap.add_argument("--domain", type=int, help="DDS domain for every run (default: each run claims a free one)")
     ap.add_argument("--runs", default="bench-out/runs", help="where each run's output folder goes")
     ap.add_argument("--out", default="bench-out/distributed.csv")
     args = ap.parse_args()
     exe = flocktrack_runs.find_bin(args.build)
 
     rows = []
-    domain = args.domain
     for n in [int(x) for x in args.ns.split(",")]:
         for law in args.laws.split(","):
             steps = args.single_steps if (law == "single" and n > 60) else args.steps
             out = os.path.join(args.runs, f"distributed-{args.dds}-{law}-{n}")
-            s, procs, wall = flocktrack_runs.run(exe, args.scenario, law, n, steps, out, args.dds, domain)
-            domain = domain + 1 if domain < 230 else 1
+            s, procs, wall = flocktrack_runs.run(exe, args.scenario, law, n, steps, out, args.dds, args.domain)
             agents = [p for p in procs if p["name"].startswith("agent")]
             world = next(p for p in procs if p["name"] == "world")
             cpu = [float(p["cpu_user_s"]) + float(p["cpu_sys_s"]) for p in agents]

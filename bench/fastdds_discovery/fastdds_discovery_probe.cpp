@@ -3,6 +3,10 @@
 //   fastdds_discovery_probe --agents N [--domain D] [--timeout S] [--rounds-s S]
 //                           [--round tick|body|full|idle] [--stagger-ms M] [--server]
 //
+// The launcher claims its DDS domain as `flocktrack run` does (DomainLease:
+// --domain D, else a free one of 1..82), so a probe never shares one with a
+// run or another probe; the children join it.
+//
 // The launcher forks/execs itself once for the world and N times for agents.
 // Every child creates a backend Participant through create_fastdds_participant
 // with flocktrack's endpoint set:
@@ -38,11 +42,14 @@
 #include <memory>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include "flocktrack/fastdds/fastdds_participant.hpp"
+#include "flocktrack/transport/domain_lease.hpp"
+#include "flocktrack/transport/domain_ports.hpp"
 #include "flocktrack/transport/participant.hpp"
 
 namespace ft = flocktrack::transport;
@@ -53,13 +60,13 @@ namespace {
 
 struct Options {
   int agents = 30;
-  int domain = 7;
+  int domain = -1;  // launcher: -1 claims a free one; children always get it
   double timeout_s = 60;
   double rounds_s = 5;
   std::string round = "body";
   int stagger_ms = 0;
   bool server = false;
-  int server_port = 11811;
+  int server_port = 0;  // 0: the domain's own (domain_ports::discovery_server_port)
   // child-only
   std::string role;  // "", "world", "agent"
   int index = 0;
@@ -461,8 +468,8 @@ int launch(const Options& o_in, const std::string& self) {
   for (const auto& [idx, ms] : matched_ms) t.push_back(ms);
   std::sort(t.begin(), t.end());
   const char* tuning = std::getenv("FLOCKTRACK_FASTDDS_TUNING");
-  std::printf("agents=%d server=%d stagger_ms=%d tuning=%s spawned_ms=%.0f\n", o.agents, o.server, o.stagger_ms,
-              tuning ? tuning : "(default)", spawned_ms);
+  std::printf("agents=%d domain=%d server=%d stagger_ms=%d tuning=%s spawned_ms=%.0f\n", o.agents, o.domain, o.server,
+              o.stagger_ms, tuning ? tuning : "(default)", spawned_ms);
   std::printf("matched %zu/%d  median_ms=%.0f  all_ms=%s  rss_world_mib=%.1f rss_agent_mib=%.1f\n", t.size(),
               o.agents + 1, t.empty() ? 0.0 : t[t.size() / 2],
               static_cast<int>(t.size()) == o.agents + 1 ? std::to_string(static_cast<int>(t.back())).c_str() : "TIMEOUT",
@@ -520,7 +527,14 @@ int main(int argc, char** argv) {
     const ssize_t n = ::readlink("/proc/self/exe", self, sizeof self - 1);
     if (n <= 0) return 2;
     self[n] = '\0';
+    const ft::DomainLease lease = o.domain < 0 ? ft::DomainLease::claim_free(ft::DomainLease::guess_for(::getpid()))
+                                               : ft::DomainLease::claim(o.domain);
+    o.domain = lease.domain();
+    if (o.server_port == 0) o.server_port = ft::domain_ports::discovery_server_port(o.domain);
     return launch(o, self);
+  } catch (const std::invalid_argument& e) {  // a bad --domain, named in the message
+    std::fprintf(stderr, "launcher: %s\n", e.what());
+    return 2;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "%s %d: %s\n", o.role.empty() ? "launcher" : o.role.c_str(), o.index, e.what());
     return 3;

@@ -1,7 +1,8 @@
 """Runs `flocktrack run` for benchmark sweeps and reads what it wrote.
 
 Shared by bench/distributed and bench/load. Each run gets its own output
-folder and DDS domain; nothing here times anything itself except wall time
+folder; its DDS domain is the one `flocktrack run` claims (a free one, unless
+the caller pins one). Nothing here times anything itself except wall time
 around the launcher.
 """
 import csv
@@ -19,10 +20,16 @@ def find_bin(build_dir):
     return exe
 
 
-def run(flocktrack, scenario, law, n, steps, out, dds, domain, agent_dds=None, timeout=3600, extra=()):
-    """Runs one distributed run; returns (summary dict, processes rows, wall seconds)."""
+def run(flocktrack, scenario, law, n, steps, out, dds, domain=None, agent_dds=None, timeout=3600, extra=()):
+    """Runs one distributed run; returns (summary dict, processes rows, wall seconds).
+
+    domain None: `flocktrack run` claims a free one (it holds it until every
+    process of the run exited, so consecutive runs may reuse a pinned one).
+    """
     cmd = [flocktrack, "run", "--scenario", scenario, "--law", law, "--agents", str(n),
-           "--steps", str(steps), "--out", out, "--dds", dds, "--domain", str(domain), *extra]
+           "--steps", str(steps), "--out", out, "--dds", dds, *extra]
+    if domain is not None:
+        cmd += ["--domain", str(domain)]
     if agent_dds:
         cmd += ["--agent-dds", agent_dds]
     print(f"bench: {' '.join(cmd[1:])}", file=sys.stderr, flush=True)

@@ -51,7 +51,7 @@ Must run as root. Tears every namespace and process down on exit.
   --out DIR           output folder (the world's outputs, wire.json, logs/)
   --build DIR         build folder with bin/flocktrack-world and bin/flocktrack-agent (default: build)
   --scenario FILE     scenario (default: scenarios/sine.pbtxt)
-  --domain D          DDS domain id, 0..232 (default: 0; every run has its own network)
+  --domain D          DDS domain id, 0..82 (default: 0; every run has its own network)
   --discovery MODE    fastdds only: peers (unicast peer list, default) or server
                       (fast-discovery-server in the world's host)
   --timeout S         give up on the world after S seconds (default: 900)
@@ -90,7 +90,8 @@ is_int() { [[ "$1" =~ ^[0-9]+$ ]]; }
 [ -n "$OUT" ] || die "--out DIR is required (see --help)"
 is_int "$AGENTS" && [ "$AGENTS" -ge 1 ] && [ "$AGENTS" -le 2000 ] || die "--agents must be 1..2000, got '$AGENTS'"
 is_int "$STEPS" && [ "$STEPS" -ge 1 ] || die "--steps must be a positive integer, got '$STEPS'"
-is_int "$DOMAIN" && [ "$DOMAIN" -le 232 ] || die "--domain must be 0..232, got '$DOMAIN'"
+# The project's port plan (domain_ports.hpp): domains 0..82 keep every port below 65536.
+is_int "$DOMAIN" && [ "$DOMAIN" -le 82 ] || die "--domain must be 0..82, got '$DOMAIN'"
 is_int "$TIMEOUT" && [ "$TIMEOUT" -ge 1 ] || die "--timeout must be a positive number of seconds, got '$TIMEOUT'"
 is_int "$JOIN_TIMEOUT" && [ "$JOIN_TIMEOUT" -ge 1 ] || die "--join-timeout must be a positive integer, got '$JOIN_TIMEOUT'"
 is_int "$STAGGER_MS" || die "--stagger-ms must be a non-negative integer, got '$STAGGER_MS'"
@@ -214,8 +215,9 @@ log "$H hosts in namespaces $P-{w,a0..a$((AGENTS - 1))}, bridge in $BR (set up i
 
 # ---- discovery ---------------------------------------------------------------
 # Fast DDS: every participant claims index 0 in a lock folder of its host, so
-# its metatraffic port is 7410 + 250 d.
-META_PORT=$((7410 + 250 * DOMAIN))
+# its metatraffic port is 7400 + 700 d + 10 (domain_ports.hpp: 7400 + 700 d
+# + offset 10 + 2 index).
+META_PORT=$((7410 + 700 * DOMAIN))
 PEERS=""
 for ((h = 0; h < H; h++)); do
   if [ "$DDS" = fastdds ]; then p="$(addr $h):$META_PORT"; else p="$(addr $h)"; fi

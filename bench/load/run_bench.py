@@ -52,12 +52,13 @@ def steps_for(n, law, base):
 NETNS_RUN = os.path.join(os.path.dirname(os.path.abspath(__file__)), "netns_run.sh")
 
 
-def wire_run(args, scenario, law, n, steps, domain):
+def wire_run(args, scenario, law, n, steps):
     """Runs one case in network namespaces; returns wire.json (dict) or None on failure."""
     out = os.path.join(args.runs, f"wire-{args.dds}-{law}-{n}")
     cmd = [NETNS_RUN, "--agents", str(n), "--law", law, "--steps", str(steps), "--dds", args.dds,
-           "--out", out, "--build", args.build, "--scenario", scenario, "--domain", str(domain),
-           "--timeout", "3000"]
+           "--out", out, "--build", args.build, "--scenario", scenario, "--timeout", "3000"]
+    if args.domain is not None:
+        cmd += ["--domain", str(args.domain)]
     print(f"bench: {' '.join(cmd)}", file=sys.stderr, flush=True)
     try:
         proc = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, timeout=3600)
@@ -184,7 +185,9 @@ def main():
     ap.add_argument("--laws", default="nocom,single,multi")
     ap.add_argument("--steps", type=int, default=200)
     ap.add_argument("--dds", default="fastdds")
-    ap.add_argument("--domain", type=int, default=170)
+    ap.add_argument("--domain", type=int,
+                    help="DDS domain for every run (default: each `flocktrack run` claims a free one; "
+                         "netns runs have a network of their own and use netns_run.sh's default)")
     ap.add_argument("--runs", default="bench-out/runs", help="where each run's output folder goes")
     ap.add_argument("--out", default="bench-out/load.csv")
     ap.add_argument("--constant-density", action="store_true",
@@ -207,7 +210,6 @@ def main():
         sys.exit("bench: --wire creates network namespaces and must run as root")
 
     rows = []
-    domain = args.domain
     for n in [int(x) for x in args.ns.split(",")]:
         for law in args.laws.split(","):
             steps = steps_for(n, law, args.steps)
@@ -216,12 +218,11 @@ def main():
                 if args.constant_density else args.scenario
             extra = ("--join-timeout", str(args.join_timeout)) + (("--cells", args.cells) if args.cells else ())
             try:
-                s, _, wall = flocktrack_runs.run(exe, scenario, law, n, steps, out, args.dds, domain, extra=extra)
+                s, _, wall = flocktrack_runs.run(exe, scenario, law, n, steps, out, args.dds, args.domain,
+                                                 extra=extra)
             except Exception as e:  # a size discovery cannot reach is reported, not hidden
                 print(f"bench: n={n} {law}: {e}", file=sys.stderr)
                 continue
-            finally:
-                domain = domain + 1 if domain < 230 else 1
             row = {
                 "n": n, "law": law, "dds": args.dds, "steps": s["steps"],
                 "state_rx_per_agent_step_mean": s["neighbour_samples_rx_per_agent_step"]["mean"],
@@ -238,7 +239,7 @@ def main():
                 "wall_s": round(wall, 1),
             }
             if args.wire:
-                w = wire_run(args, scenario, law, n, steps, domain)
+                w = wire_run(args, scenario, law, n, steps)
                 row["wire_bytes_per_agent_step"] = w["wire_bytes_rx_per_agent_step"] if w else ""
                 steady = (w or {}).get("steady")
                 row["wire_bytes_steady_per_agent_step"] = steady["wire_bytes_rx_per_agent_step"] if steady else ""

@@ -31,9 +31,10 @@ PY
 }
 
 # Fails if any UDP socket of the given PIDs is bound to an address other than
-# loopback. With ALLOW_ANY=1, wildcard (0.0.0.0) receive sockets pass: Cyclone
-# DDS 0.10 cannot bind its receive sockets to 127.0.0.1 (it sends only from
-# 127.0.0.1 to 127.0.0.1 peers; the eth0 capture below checks that).
+# loopback. ALLOW_ANY=1 would let wildcard (0.0.0.0) sockets pass; no test
+# sets it: Cyclone DDS 0.10 binds its receive sockets to the wildcard, but the
+# backend pins them to the interface address (transport/cyclonedds/src/
+# bind_pin.hpp), so both vendors are held to loopback.
 check_loopback_only() {
   local pids="$1" allowed='^(127\.|\[::1\]|\[::ffff:127\.)' bad
   [ "${ALLOW_ANY:-0}" = 1 ] && allowed='^(127\.|\[::1\]|\[::ffff:127\.|0\.0\.0\.0:|\*:)'

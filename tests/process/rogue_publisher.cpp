@@ -12,21 +12,23 @@
 #include "flocktrack/io/cli.hpp"
 #include "flocktrack/io/stop_signal.hpp"
 #include "flocktrack/transport/backend.hpp"
+#include "flocktrack/transport/domain_ports.hpp"
 
 int main(int argc, char** argv) {
   using namespace flocktrack;
   io::CommandLine cl("flocktrack-rogue", "Publishes invalid NeighborState samples (a test tool).");
   cl.option("dds", "VENDOR", "DDS backend", transport::default_backend())
-      .option("domain", "D", "DDS domain id", "0")
+      .option("domain", "D", "DDS domain id, 0..82", "0")
       .option("seconds", "S", "stop after this many seconds", "60");
   std::unique_ptr<transport::Participant> participant;
   long long seconds = 0;
   try {
     if (!cl.parse(argc - 1, argv + 1)) return 0;
     seconds = cl.get_int("seconds", 1, 3600);
+    const auto domains = transport::domain_ports::valid_domain_range();
     participant = transport::create_participant(
         cl.get("dds"), transport::ParticipantConfig::from_environment(
-                           static_cast<int>(cl.get_int("domain", 0, 232)), "rogue", 140));
+                           static_cast<int>(cl.get_int("domain", domains.first, domains.last)), "rogue", 140));
   } catch (const std::exception& e) {
     std::cerr << "flocktrack-rogue: " << e.what() << "\n";
     return 2;
