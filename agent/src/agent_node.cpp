@@ -282,10 +282,16 @@ class Session {
   }
 
   // Until the next body arrives, step k is open: our neighbours may still
-  // need our state, and the world our control.
+  // need our state, and the world our control. A reader that matched after
+  // we wrote gets them at once; a lost sample at the next repeat.
   void repeat_if_due() {
     if (!published_) return;
     const auto now = Clock::now();
+    const std::uint64_t matches = exchange_->reader_matches() + control_writer_->reader_matches();
+    if (matches != matches_seen_) {
+      matches_seen_ = matches;
+      repeat_.restart(now - Backoff::Duration(1));  // due now, then the first interval again
+    }
     if (!repeat_.due(now)) return;
     exchange_->publish(state_);
     if (control_sent_) control_writer_->write(control_);
@@ -348,6 +354,7 @@ class Session {
   Control control_;
   bool control_sent_ = false;
   bool published_ = false;  // a state was published: repeats may be due
+  std::uint64_t matches_seen_ = 0;
   std::vector<AgentState> neighbours_, everyone_states_;
 
   bool ended_ = false;

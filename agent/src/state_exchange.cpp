@@ -21,6 +21,7 @@ void StateExchange::follow(const Vec& q) {
   const CellIndex cell = cell_index(q, cells_);
   const std::string region = region_name(cell, cells_), name = cell_name(cell, cells_);
   if (!writer_ || region != writer_region_) {
+    if (writer_) matches_of_replaced_writers_ += writer_->reader_matches();
     writer_.reset();
     writer_ = participant_.create_writer<NeighborState>({name}, region);
   } else if (name != writer_cell_) {
@@ -60,6 +61,10 @@ void StateExchange::renew() {
 }
 
 void StateExchange::publish(const NeighborState& state) { writer_->write(state); }
+
+std::uint64_t StateExchange::reader_matches() const {
+  return matches_of_replaced_writers_ + (writer_ ? writer_->reader_matches() : 0);
+}
 
 void StateExchange::take(std::vector<NeighborState>& out) {
   out.insert(out.end(), kept_.begin(), kept_.end());

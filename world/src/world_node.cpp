@@ -39,6 +39,7 @@ struct Slot {
   std::string host;
   std::optional<LocalProcess> local;  // watched through the kernel when set
   std::unique_ptr<transport::Writer<Body>> body_writer;
+  std::uint64_t matches_seen = 0;  // reader matches of body_writer already answered with a body
 };
 
 // Where one step stands while the world collects its controls.
@@ -282,10 +283,15 @@ class WorldSession {
       auto wake = now + milliseconds(50);
       for (std::size_t i = 0; i < s.agents.size(); ++i) {
         if (!s.waiting_for(static_cast<int>(i))) continue;
-        if (revised || s.resend[i].due(now)) {
+        // An agent's body reader that matched after we wrote gets its body at once.
+        Slot& slot = slots_[s.agents[i].id];
+        const std::uint64_t matches = slot.body_writer->reader_matches();
+        const bool late_match = matches != slot.matches_seen;
+        slot.matches_seen = matches;
+        if (revised || late_match || s.resend[i].due(now)) {
           ++body_resends_;
           send_body(s, static_cast<int>(i), target, k);
-          if (!revised) s.resend[i].sent(now);
+          if (!revised && !late_match) s.resend[i].sent(now);
         }
         wake = std::min(wake, s.resend[i].next_due());
       }

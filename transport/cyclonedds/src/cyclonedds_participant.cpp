@@ -398,6 +398,7 @@ class CycloneWriter final : public RawWriter {
   void set_partitions(const Partitions& partitions) override {
     std::lock_guard<std::mutex> lock(mutex_);
     auto [publisher, writer] = create(partitions);
+    matches_before_ += matches_of(writer_);
     dds_delete(publisher_);
     publisher_ = publisher;
     writer_ = writer;
@@ -409,7 +410,17 @@ class CycloneWriter final : public RawWriter {
     return n < 0 ? 0 : static_cast<int>(n);
   }
 
+  std::uint64_t reader_matches() const override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return matches_before_ + matches_of(writer_);
+  }
+
  private:
+  static std::uint64_t matches_of(dds_entity_t writer) {
+    dds_publication_matched_status_t status{};
+    return dds_get_publication_matched_status(writer, &status) == DDS_RETCODE_OK ? status.total_count : 0;
+  }
+
   std::pair<dds_entity_t, dds_entity_t> create(const Partitions& partitions) {
     const QosPtr pqos = partition_qos(partitions);
     const dds_entity_t publisher =
@@ -431,6 +442,7 @@ class CycloneWriter final : public RawWriter {
   mutable std::mutex mutex_;
   dds_entity_t publisher_ = 0;
   dds_entity_t writer_ = 0;
+  std::uint64_t matches_before_ = 0;  // of the writers replaced by set_partitions
 };
 
 // ---- reader -------------------------------------------------------------------

@@ -237,6 +237,7 @@ class FastWriter final : public RawWriter, private dds::DataWriterListener {
   }
 
   int matched_readers() const override { return matched_.load(std::memory_order_relaxed); }
+  std::uint64_t reader_matches() const override { return matches_.load(std::memory_order_relaxed); }
 
  private:
   void create(const Partitions& partitions) {
@@ -264,6 +265,8 @@ class FastWriter final : public RawWriter, private dds::DataWriterListener {
 
   void on_publication_matched(dds::DataWriter*, const dds::PublicationMatchedStatus& info) override {
     matched_.store(info.current_count, std::memory_order_relaxed);
+    if (info.current_count_change > 0)
+      matches_.fetch_add(static_cast<std::uint64_t>(info.current_count_change), std::memory_order_relaxed);
     core_->on_discovery();
   }
 
@@ -273,6 +276,7 @@ class FastWriter final : public RawWriter, private dds::DataWriterListener {
   dds::DataWriter* writer_ = nullptr;
   typename B::Dds buffer_;
   std::atomic<int> matched_{0};
+  std::atomic<std::uint64_t> matches_{0};  // survives recreation
 };
 
 template <Topic T>

@@ -23,6 +23,9 @@ class StateExchange {
   // the first call). Samples already received are kept for take().
   void follow(const Vec& q);
   void publish(const transport::NeighborState& state);
+  // Readers that have matched our state writer so far (all writers this
+  // exchange had): when it grows, a late reader lacks our open step's state.
+  std::uint64_t reader_matches() const;
   // Appends every sample received since the last call.
   void take(std::vector<transport::NeighborState>& out);
 
@@ -43,6 +46,7 @@ class StateExchange {
   Subscription subscription_;
   std::unique_ptr<StateWriter> writer_;
   std::string writer_region_, writer_cell_;
+  std::uint64_t matches_of_replaced_writers_ = 0;
   std::map<std::string, std::unique_ptr<StateReader>> readers_;  // by region subtopic
   Interest interest_;
   std::vector<transport::NeighborState> kept_;  // taken from readers that were closed

@@ -38,6 +38,11 @@ class RawWriter {
   virtual void write(const void* sample) = 0;
   virtual void set_partitions(const Partitions& partitions) = 0;
   virtual int matched_readers() const = 0;
+  // How many times a reader has matched this writer so far, across partition
+  // changes (never decreases). Best-effort topics have no history for a late
+  // reader, so a node re-sends its open step's sample when this grows (a
+  // backend that keeps 0 leaves late readers to the nodes' timed repeats).
+  virtual std::uint64_t reader_matches() const { return 0; }
 };
 
 class RawReader {
@@ -67,6 +72,7 @@ class Writer {
     counters_.add_partition_change();
   }
   int matched_readers() const { return raw_->matched_readers(); }
+  std::uint64_t reader_matches() const { return raw_->reader_matches(); }
 
  private:
   std::unique_ptr<RawWriter> raw_;
