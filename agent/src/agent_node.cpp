@@ -41,6 +41,9 @@ std::string host_name() {
   return buf;
 }
 
+// The first repeat after a reader matched: short, see repeat_if_due().
+constexpr Backoff::Duration kAfterMatch{2000};
+
 // How a wait ended. Ended: the world finished the run or we were asked to
 // stop (exit 0). Failed: `Session::failure_` says why (exit 1).
 enum class Wait { Ready, Ended, Failed };
@@ -289,8 +292,11 @@ class Session {
     const auto now = Clock::now();
     const std::uint64_t matches = exchange_->reader_matches() + control_writer_->reader_matches();
     if (matches != matches_seen_) {
+      // Due now, then soon again: the writer side of a match may complete
+      // before the reader side, which drops what comes first.
       matches_seen_ = matches;
-      repeat_.restart(now - Backoff::Duration(1));  // due now, then the first interval again
+      repeat_ = Backoff(kAfterMatch, options_.repeat_cap);
+      repeat_.restart(now - kAfterMatch);
     }
     if (!repeat_.due(now)) return;
     exchange_->publish(state_);

@@ -30,7 +30,8 @@ transport::Vec3 to_vec3(const Vec& v) { return {v.x(), v.y(), v.z()}; }
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 constexpr milliseconds kHeartbeat{500};  // agents give up on a world silent for --world-timeout (5 s)
-constexpr milliseconds kLivenessEvery{100};
+constexpr milliseconds kLivenessEvery{250};
+constexpr Backoff::Duration kAfterMatch{2000};  // first body re-send after a late match
 
 // One joined agent.
 struct Slot {
@@ -183,7 +184,10 @@ class WorldSession {
     s.drop_reason.resize(n);
     const auto first = Backoff::first_repeat(step_time_, options_.repeat_first, options_.repeat_cap);
     s.resend.assign(n, Backoff(first, options_.repeat_cap));
-    for (std::size_t i = 0; i < n; ++i) send_body(s, static_cast<int>(i), target, k);
+    for (std::size_t i = 0; i < n; ++i) {
+      send_body(s, static_cast<int>(i), target, k);
+      s.resend[i].restart(Clock::now());
+    }
 
     if (collect(s, target, k) == Outcome::Ended) return Outcome::Ended;
 
@@ -255,7 +259,6 @@ class WorldSession {
     b.expected_neighbours = s.expected[i];
     b.alive = s.alive();
     slots_[a.id].body_writer->write(b);
-    s.resend[i].restart(Clock::now());
   }
 
   // Takes controls until every agent of the step answered or was dropped.
@@ -288,10 +291,16 @@ class WorldSession {
         const std::uint64_t matches = slot.body_writer->reader_matches();
         const bool late_match = matches != slot.matches_seen;
         slot.matches_seen = matches;
-        if (revised || late_match || s.resend[i].due(now)) {
+        if (late_match) {
+          // Due now, then soon again: the writer side of a match may
+          // complete before the reader side, which drops what comes first.
+          s.resend[i] = Backoff(kAfterMatch, options_.repeat_cap);
+          s.resend[i].restart(now - kAfterMatch);
+        }
+        if (revised || s.resend[i].due(now)) {
           ++body_resends_;
           send_body(s, static_cast<int>(i), target, k);
-          if (!revised && !late_match) s.resend[i].sent(now);
+          if (!revised) s.resend[i].sent(now);
         }
         wake = std::min(wake, s.resend[i].next_due());
       }
