@@ -4,6 +4,7 @@
 #include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
+#include <sys/prctl.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -114,12 +115,15 @@ pid_t start_discovery_server(const std::string& address_in, std::uint16_t port) 
   const std::string port_s = std::to_string(port);
   if (udp_port_bound(port)) throw std::runtime_error("fastdds: discovery server port " + port_s + " is busy");
   const std::string xml = write_xml(server_xml(address, port), port);
+  const pid_t parent = ::getpid();
   const pid_t pid = ::fork();
   if (pid < 0) {
     ::unlink(xml.c_str());
     throw std::runtime_error(std::string("fastdds: fork failed: ") + std::strerror(errno));
   }
   if (pid == 0) {
+    // Dies with the process that started it (the launcher), however that one dies.
+    if (::prctl(PR_SET_PDEATHSIG, SIGTERM) != 0 || ::getppid() != parent) ::_exit(127);
     const int null = ::open("/dev/null", O_RDWR);
     if (null >= 0) {
       ::dup2(null, STDIN_FILENO);
