@@ -1,5 +1,5 @@
 // The small transport interface that world and agent see. One implementation
-// per DDS vendor (fastdds/, cyclonedds/; tests/agent has an in-process one);
+// per DDS vendor (fastdds/, cyclonedds/) and an in-process one (transport/inprocess/);
 // no vendor header is ever included from here.
 //
 // Counting lives in this layer, not in the backends: every typed write and
