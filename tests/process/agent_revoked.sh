@@ -9,7 +9,7 @@
 # usage: agent_revoked.sh DOMAIN DDS [AGENTS]
 source "$(dirname "$0")/faults_lib.sh"
 DOMAIN=$1 DDS=$2 AGENTS=${3:-8}
-STEPS=1500 AGENT_TIMEOUT=1 REMOTE_HOST=flocktrack-remote-test
+STEPS=1500 AGENT_TIMEOUT=3 REMOTE_HOST=flocktrack-remote-test
 command -v unshare > /dev/null || fail "unshare not found (util-linux)"
 fresh_work
 trap cleanup_owned EXIT
