@@ -358,7 +358,9 @@ class WorldSession {
       const Slot& slot = slots_[id];
       std::string why;
       if (slot.local && probe(*slot.local) == Liveness::Dead) why = "its process (pid " + std::to_string(slot.pid) + ") is gone";
-      else if (!slot.local && waited > options_.agent_timeout) why = "no control within the deadline (remote agent)";
+      // Step 0 also waits for every agent to discover its neighbours: as long as joining may take.
+      else if (!slot.local && waited > (sim_->step_index() == 0 ? options_.join_timeout : options_.agent_timeout))
+        why = "no control within the deadline (remote agent)";
       else if (s.rejected_since[i] && Clock::now() - *s.rejected_since[i] > options_.reject_timeout)
         why = "it sent only rejected controls for " + std::to_string(options_.reject_timeout.count()) + " ms";
       if (why.empty()) continue;
