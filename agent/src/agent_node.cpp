@@ -125,7 +125,7 @@ class Session {
     const Wait w = wait_until([&] { return have_body_; }, Clock::time_point::max(), "the body of step " + std::to_string(k));
     if (w != Wait::Ready) return w;
     const auto now = Clock::now();
-    if (k > 0) step_time_ = step_time_ == Clock::duration::zero() ? now - body_at_ : (3 * step_time_ + (now - body_at_)) / 4;
+    if (k > 0) step_time_.record(now - body_at_);
     body_at_ = now;
     control_sent_ = false;
     return Wait::Ready;
@@ -265,9 +265,13 @@ class Session {
     exchange_->take(incoming_);
     for (const NeighborState& s : incoming_) {
       if (s.id == id_) continue;  // our own sample, delivered inside this process: no traffic
-      ++rx_states_;
+      // The load counts distinct states (what range-limited discovery
+      // delivers); repeats show in the bytes received and in the senders'
+      // samples sent.
       const Offer verdict = inbox_->offer(s);
-      if (verdict == Offer::Kept || verdict == Offer::Repeat) continue;
+      if (verdict == Offer::Kept) ++rx_states_;
+      if (verdict == Offer::Kept || verdict == Offer::Duplicate || verdict == Offer::Repeat) continue;
+      ++rx_states_;
       ++rejected_;
       if (reported_bad_.insert(s.id).second)
         spdlog::warn("agent {}: rejected a state from sender id {} for step {} at step {} ({})", id_, s.id, s.step, k_,
@@ -280,7 +284,7 @@ class Session {
   // ---- repeats ------------------------------------------------------------------
 
   void restart_repeats() {
-    repeat_ = Backoff(Backoff::first_repeat(step_time_, options_.repeat_first, options_.repeat_cap), options_.repeat_cap);
+    repeat_ = Backoff(Backoff::first_repeat(step_time_.get(), options_.repeat_first, options_.repeat_cap), options_.repeat_cap);
     repeat_.restart(Clock::now());
   }
 
@@ -366,7 +370,7 @@ class Session {
   bool ended_ = false;
   Clock::time_point world_seen_ = Clock::now();
   Clock::time_point body_at_{};
-  Clock::duration step_time_{0};
+  HealthyStepTime step_time_;
   Backoff repeat_;
   std::string failure_;
 

@@ -37,8 +37,8 @@ Offer NeighbourInbox::offer(const transport::NeighborState& s) {
   else if (s.step < step_) return Offer::Repeat;
   else return Offer::OutOfStep;
   const auto [it, inserted] = slot->try_emplace(s.id, s);
-  if (!inserted && !same_values(it->second, s)) return Offer::Conflicting;
-  return Offer::Kept;
+  if (inserted) return Offer::Kept;
+  return same_values(it->second, s) ? Offer::Duplicate : Offer::Conflicting;
 }
 
 }  // namespace flocktrack::agent

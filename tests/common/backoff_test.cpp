@@ -35,5 +35,15 @@ TEST(Backoff, FirstRepeatIsTwiceTheStepTimeWithinFloorAndCap) {
   EXPECT_EQ(Backoff::first_repeat(milliseconds(5000), floor, cap), cap);
 }
 
+TEST(HealthyStepTime, IsTheShortestOfTheLast32Steps) {
+  HealthyStepTime t;
+  EXPECT_EQ(t.get(), milliseconds(0));
+  t.record(milliseconds(40));
+  t.record(milliseconds(600));  // a step with a repair does not raise it
+  EXPECT_EQ(t.get(), milliseconds(40));
+  for (int i = 0; i < 32; ++i) t.record(milliseconds(90));
+  EXPECT_EQ(t.get(), milliseconds(90));  // the 40 ms step has left the window
+}
+
 }  // namespace
 }  // namespace flocktrack

@@ -182,7 +182,7 @@ class WorldSession {
     s.control.resize(n);
     s.rejected_since.resize(n);
     s.drop_reason.resize(n);
-    const auto first = Backoff::first_repeat(step_time_, options_.repeat_first, options_.repeat_cap);
+    const auto first = Backoff::first_repeat(step_time_.get(), options_.repeat_first, options_.repeat_cap);
     s.resend.assign(n, Backoff(first, options_.repeat_cap));
     for (std::size_t i = 0; i < n; ++i) {
       send_body(s, static_cast<int>(i), target, k);
@@ -238,7 +238,7 @@ class WorldSession {
     extras.neighbour_misses = misses;
     extras.step_wall_s = seconds_since(step_start);
     if (k == 0) first_step_s_ = extras.step_wall_s;
-    else step_time_ = (3 * step_time_ + (Clock::now() - step_start)) / 4;
+    else step_time_.record(Clock::now() - step_start);
     recorder_->record_step(sim_->step_index(), sim_->time(), sim_->metrics(),
                            scenario_.target->position(sim_->time()), sim_->agents(), extras);
     print_line("progress " + std::to_string(sim_->step_index()) + " " + std::to_string(scenario_.steps) + " " +
@@ -477,7 +477,7 @@ class WorldSession {
   transport::CountersSnapshot world_counters_;
 
   Clock::time_point run_start_, stepping_start_, next_heartbeat_;
-  Clock::duration step_time_{0};
+  HealthyStepTime step_time_;
   double first_step_s_ = 0.0;
   std::string reason_;
   std::int64_t misses_ = 0, exact_ = 0, inexact_ = 0, rejected_ = 0, body_resends_ = 0;

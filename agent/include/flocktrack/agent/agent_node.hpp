@@ -35,7 +35,7 @@ struct AgentOptions {
   std::chrono::milliseconds world_timeout{5000};
   // Repeats while a step is open: the first after twice the recent step time
   // (within [repeat_first, repeat_cap]), then doubling up to repeat_cap.
-  std::chrono::milliseconds repeat_first{100};
+  std::chrono::milliseconds repeat_first{50};
   std::chrono::milliseconds repeat_cap{500};
   CellScheme cells;  // `dimensions` is taken from the scenario
 };

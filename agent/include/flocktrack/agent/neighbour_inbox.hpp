@@ -18,7 +18,8 @@
 namespace flocktrack::agent {
 
 enum class Offer {
-  Kept,         // a state of step k or k + 1, stored (or the same state again)
+  Kept,         // a new state of step k or k + 1, stored
+  Duplicate,    // the same state again (a repeat while its step is open), ignored
   Repeat,       // an older step: a late repeat of a finished step, ignored
   Implausible,  // NaN, inf, absurd values or a bad id: rejected
   OutOfStep,    // any other step: rejected

@@ -8,6 +8,7 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 
 namespace flocktrack {
@@ -44,6 +45,26 @@ class Backoff {
   Duration first_, cap_;
   Duration interval_{0};
   Clock::time_point due_{};
+};
+
+// How long a step takes when nothing had to be repaired: the shortest of the
+// last 32 steps. The first repeat is scaled on it, not on a mean, which
+// steps with repairs (loss, late matches) would pull up until every repair
+// waited for the cap.
+class HealthyStepTime {
+ public:
+  void record(Backoff::Clock::duration step) {
+    recent_[next_++ % recent_.size()] = step;
+    count_ = std::min(count_ + 1, recent_.size());
+  }
+  Backoff::Clock::duration get() const {
+    if (count_ == 0) return Backoff::Clock::duration::zero();
+    return *std::min_element(recent_.begin(), recent_.begin() + static_cast<std::ptrdiff_t>(count_));
+  }
+
+ private:
+  std::array<Backoff::Clock::duration, 32> recent_{};
+  std::size_t next_ = 0, count_ = 0;
 };
 
 }  // namespace flocktrack

@@ -68,7 +68,7 @@ struct NeighborState {
 
 // What an agent's transport did during one step, reported to the world.
 struct StepLoad {
-  std::uint32_t state_rx_samples = 0;   // NeighborState samples received
+  std::uint32_t state_rx_samples = 0;   // distinct NeighborState samples received (not repeats of one held)
   std::uint32_t state_rx_in_range = 0;  // ... of which within r (used)
   std::uint64_t rx_bytes = 0;           // serialized payload bytes, all topics
   std::uint32_t tx_samples = 0;         // all topics

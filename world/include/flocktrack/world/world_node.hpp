@@ -44,7 +44,7 @@ struct WorldOptions {
   std::chrono::milliseconds reject_timeout{10000};
   // Body re-sends to a silent agent: the first after twice the recent step time
   // (within [repeat_first, repeat_cap]), then doubling up to repeat_cap.
-  std::chrono::milliseconds repeat_first{100};
+  std::chrono::milliseconds repeat_first{50};
   std::chrono::milliseconds repeat_cap{500};
   int snapshot_every = 50;
   // Start from this state (ascending ids 0..n-1) instead of the scenario's seed.
