@@ -319,6 +319,10 @@ class Session {
       const auto now = Clock::now();
       if (now >= deadline)
         return fail("timed out after " + std::to_string(options_.join_timeout.count()) + " ms waiting for " + what);
+      // Silence counts only while we run: after a pause (SIGSTOP, a starved
+      // CPU) the world's heartbeats may still be on their way to us.
+      if (now - last_awake_ > options_.world_timeout / 4) world_seen_ = now;
+      last_awake_ = now;
       // From the first body on: before it, joining and discovery may keep
       // the world's heartbeat from us for long (join_timeout governs then).
       if (k_ > 0 && now - world_seen_ > options_.world_timeout)
@@ -369,6 +373,7 @@ class Session {
 
   bool ended_ = false;
   Clock::time_point world_seen_ = Clock::now();
+  Clock::time_point last_awake_ = Clock::now();
   Clock::time_point body_at_{};
   HealthyStepTime step_time_;
   Backoff repeat_;
