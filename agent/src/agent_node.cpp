@@ -44,6 +44,22 @@ std::string host_name() {
 // The first repeat after a reader matched: short, see repeat_if_due().
 constexpr Backoff::Duration kAfterMatch{2000};
 
+// When a wait has lasted long enough that a missing DDS match, not a lost
+// sample, is the likely cause: after 2 s, then doubling up to 32 s.
+class Renewal {
+ public:
+  bool due(Clock::time_point now) {
+    if (now < at_) return false;
+    at_ = now + interval_;
+    interval_ = std::min(interval_ * 2, std::chrono::seconds(32));
+    return true;
+  }
+
+ private:
+  std::chrono::seconds interval_{2};
+  Clock::time_point at_ = Clock::now() + std::chrono::seconds(2);
+};
+
 // How a wait ended. Ended: the world finished the run or we were asked to
 // stop (exit 0). Failed: `Session::failure_` says why (exit 1).
 enum class Wait { Ready, Ended, Failed };
@@ -122,7 +138,17 @@ class Session {
     k_ = k;
     have_body_ = false;
     inbox_->set_step(k);
-    const Wait w = wait_until([&] { return have_body_; }, Clock::time_point::max(), "the body of step " + std::to_string(k));
+    Renewal renewal;
+    const Wait w = wait_until(
+        [&] {
+          if (have_body_) return true;
+          if (k > 0 && renewal.due(Clock::now())) {  // as in gather(): a match that never completed
+            spdlog::info("agent {}: step {}: renewing the body reader", id_, k);
+            body_reader_ = p_.create_reader<Body>({}, "a" + std::to_string(id_));
+          }
+          return false;
+        },
+        Clock::time_point::max(), "the body of step " + std::to_string(k));
     if (w != Wait::Ready) return w;
     const auto now = Clock::now();
     if (k > 0) step_time_.record(now - body_at_);
@@ -146,13 +172,22 @@ class Session {
 
   Wait gather() {
     auto next_report = Clock::now() + std::chrono::seconds(5);
+    Renewal renewal;
     const Wait w = wait_until(
         [&] {
           if (complete()) return true;
-          if (Clock::now() >= next_report) {
+          const auto now = Clock::now();
+          if (now >= next_report) {
             spdlog::warn("agent {}: step {}: {} of {} neighbour states so far (alive {}, heard {})", id_, k_,
                          neighbours_.size(), body_.expected_neighbours, body_.alive, everyone_states_.size());
-            next_report = Clock::now() + std::chrono::seconds(5);
+            next_report = now + std::chrono::seconds(5);
+          }
+          if (renewal.due(now)) {
+            // Repeats cannot cross a match that never completed (seen once
+            // in 270,000 agent-steps through the discovery server): fresh
+            // readers are announced afresh, and writers re-send on the match.
+            spdlog::info("agent {}: step {}: renewing the state readers", id_, k_);
+            exchange_->renew();
           }
           return false;
         },
