@@ -49,3 +49,4 @@ flocktrack_process_test(slow.paper_sine_120 paper_sine.sh slow 3600 66 ${first_d
 include(${CMAKE_CURRENT_SOURCE_DIR}/wire_bytes.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/isolation.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/lockstep_faults.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/rogue.cmake)

@@ -1,30 +1,256 @@
-// flocktrack-rogue: a misbehaving participant for tests. Publishes
-// NeighborState samples with NaN, inf and absurd values in partition "all"
-// (where Single-CoM agents listen) until --seconds have passed.
+// flocktrack-rogue: a misbehaving participant for tests (issue 17). It joins
+// a run's DDS domain from outside the run and reproduces one attack per
+// --mode until --seconds have passed:
+//   invalid         NeighborState samples with NaN, inf and absurd values in partition "all"
+//   huge-control    on every Body(i, k) it overhears, Control{i, k, u = 1e300}: before agent i can answer
+//   nan-control     the same with u = NaN
+//   future-step     on every NeighborState(j, k) it overhears, the same values as step k + 100
+//   forged-state    agent j's state of step k, --offset off in the x of q or p (--field):
+//                   --ahead 1: from j's Body(k), before j itself can send it; --ahead 0: from
+//                   j's own NeighborState(k), after it (the attack of issue 17 item 7)
+//   forged-status   RunStatus{random run id, Aborted}
+//   copied-status   RunStatus{the run's own id (read from ft_config), Aborted}
+//   forged-joins    --count JoinRequests with random tokens (pid 0, host "rogue": not a local agent)
+//   forged-config   a RunConfig of another run id: a second world on the domain
+// The state modes listen where the agents write (--cells, see
+// state_channels()). --agents bounds the ids whose bodies it
+// overhears. It prints what it sent on exit.
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <iostream>
 #include <limits>
+#include <random>
+#include <set>
 #include <thread>
+#include <tuple>
+#include <utility>
 
 #include "flocktrack/io/cli.hpp"
 #include "flocktrack/io/stop_signal.hpp"
 #include "flocktrack/transport/backend.hpp"
 #include "flocktrack/transport/domain_ports.hpp"
 
+namespace {
+
+using namespace flocktrack;
+using Clock = std::chrono::steady_clock;
+using transport::NeighborState;
+
+std::uint64_t random_u64() {
+  std::random_device rd;
+  return (static_cast<std::uint64_t>(rd()) << 32) ^ rd();
+}
+
+struct Attack {
+  transport::Participant& p;
+  Clock::time_point until;
+  const std::atomic<bool>& stop;
+  long sent = 0;
+
+  bool going() const { return !stop.load() && Clock::now() < until; }
+  void idle() { p.wait_for_data(std::chrono::milliseconds(50)); }
+};
+
+void invalid_states(Attack& a) {
+  auto writer = a.p.create_writer<NeighborState>({"all"});
+  const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+  while (a.going()) {
+    for (std::uint32_t k = 0; k < 300; ++k) {
+      writer->write({1000, k, {nan, 0, 0}, {0, 0, 0}});
+      writer->write({1001, k, {1, 2, 0}, {inf, 0, 0}});
+      writer->write({1002, k, {1e300, 2, 0}, {0, 0, 0}});
+      a.sent += 3;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  }
+}
+
+// Readers of each agent's Body, on its own subtopic as the agent reads it.
+std::vector<std::unique_ptr<transport::Reader<transport::Body>>> body_readers(transport::Participant& p, int agents) {
+  std::vector<std::unique_ptr<transport::Reader<transport::Body>>> out;
+  for (int i = 0; i < agents; ++i) {
+    std::string subtopic = "a";  // (not "a" + to_string: GCC 12 warns falsely, -Wrestrict)
+    subtopic += std::to_string(i);
+    out.push_back(p.create_reader<transport::Body>({}, subtopic));
+  }
+  return out;
+}
+
+// Calls `on_body` once per (id, step) of the bodies the world sends.
+template <class OnBody>
+void overhear_bodies(Attack& a, int agents, OnBody on_body) {
+  auto bodies = body_readers(a.p, agents);
+  std::set<std::pair<int, std::uint32_t>> seen;
+  std::vector<transport::Body> got;
+  while (a.going()) {
+    got.clear();
+    for (auto& r : bodies) r->take(got);
+    for (const auto& b : got)
+      if (seen.insert({b.id, b.step}).second) on_body(b);  // else a re-sent body
+    if (got.empty()) a.idle();
+  }
+}
+
+// Answers for agent i as soon as its body arrives, before it has gathered its neighbours.
+void forged_controls(Attack& a, int agents, double u) {
+  auto writer = a.p.create_writer<transport::Control>();
+  overhear_bodies(a, agents, [&](const transport::Body& b) {
+    transport::Control c;
+    c.id = b.id;
+    c.step = b.step;
+    c.u = {u, u, 0.0};
+    writer->write(c);
+    ++a.sent;
+  });
+}
+
+// Where the state modes listen and write: partition "all" of ft_state
+// (Single-CoM), or the four cells around the origin of a run with
+// `--cells S,0,1,1` and S beyond the flock's extent (every agent then sits in
+// one of cells c0_0, c-1_0, c0_-1, c-1_-1, each its own region topic).
+struct StateChannel {
+  std::unique_ptr<transport::Reader<NeighborState>> reader;
+  std::unique_ptr<transport::Writer<NeighborState>> writer;
+};
+
+std::vector<StateChannel> state_channels(transport::Participant& p, const std::string& cells) {
+  std::vector<StateChannel> out;
+  if (cells == "all") {
+    out.push_back({p.create_reader<NeighborState>({"all"}), p.create_writer<NeighborState>({"all"})});
+    return out;
+  }
+  for (const char* x : {"0", "-1"})
+    for (const char* y : {"0", "-1"}) {
+      const std::string cell = std::string("c") + x + "_" + y;
+      std::string region = std::string("r") + x + "_" + y;
+      std::replace(region.begin(), region.end(), '-', 'm');
+      out.push_back({p.create_reader<NeighborState>({cell}, region), p.create_writer<NeighborState>({cell}, region)});
+    }
+  return out;
+}
+
+// Overhears every agent's state and writes one forged state (`forge` changes
+// a copy) per true state seen, where the true one travels.
+template <class Forge>
+void forged_states(Attack& a, const std::string& cells, Forge forge) {
+  auto channels = state_channels(a.p, cells);
+  std::set<std::pair<int, std::uint32_t>> seen;           // true states answered
+  std::set<std::tuple<int, std::uint32_t, double, double>> forged;  // our own, which our readers get too
+  std::vector<NeighborState> got;
+  while (a.going()) {
+    bool any = false;
+    for (auto& ch : channels) {
+      got.clear();
+      ch.reader->take(got);
+      any = any || !got.empty();
+      for (const auto& s : got) {
+        if (forged.count({s.id, s.step, s.q[0], s.p[0]}) || !seen.insert({s.id, s.step}).second) continue;
+        NeighborState f = s;
+        forge(f);
+        forged.insert({f.id, f.step, f.q[0], f.p[0]});
+        ch.writer->write(f);
+        ++a.sent;
+      }
+    }
+    if (!any) a.idle();
+  }
+}
+
+// Agent j's state of step k, known from its Body(k) before j itself can
+// send it, written with `forge` applied into every channel.
+template <class Forge>
+void forged_states_ahead(Attack& a, const std::string& cells, int agents, Forge forge) {
+  auto channels = state_channels(a.p, cells);
+  overhear_bodies(a, agents, [&](const transport::Body& b) {
+    NeighborState f{b.id, b.step, b.q, b.p};
+    forge(f);
+    for (auto& ch : channels) ch.writer->write(f);
+    ++a.sent;
+  });
+}
+
+void statuses(Attack& a, bool copy_run_id) {
+  std::uint64_t run_id = random_u64();
+  if (copy_run_id) {
+    auto configs = a.p.create_reader<transport::RunConfig>();
+    std::vector<transport::RunConfig> got;
+    while (a.going() && got.empty()) {
+      configs->take(got);
+      a.idle();
+    }
+    if (got.empty()) return;
+    run_id = got.front().run_id;
+    std::cout << "flocktrack-rogue: the run's id is " << run_id << "\n";
+  }
+  auto writer = a.p.create_writer<transport::RunStatus>();
+  while (a.going()) {
+    writer->write({run_id, transport::RunPhase::Aborted, 0, "forged by flocktrack-rogue"});
+    ++a.sent;
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  }
+}
+
+void joins(Attack& a, int count) {
+  auto writer = a.p.create_writer<transport::JoinRequest>();
+  for (int i = 0; i < count; ++i) {
+    writer->write({random_u64(), 0, "rogue"});
+    ++a.sent;
+  }
+  // Transient-local: a world that starts later still gets them while we live.
+  while (a.going()) a.idle();
+}
+
+void config(Attack& a) {
+  auto writer = a.p.create_writer<transport::RunConfig>();
+  writer->write({random_u64(), "", "single", 1});
+  ++a.sent;
+  while (a.going()) a.idle();
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
-  using namespace flocktrack;
-  io::CommandLine cl("flocktrack-rogue", "Publishes invalid NeighborState samples (a test tool).");
+  io::CommandLine cl("flocktrack-rogue", "Attacks a flocktrack run from outside (a test tool; modes above main()).");
   cl.option("dds", "VENDOR", "DDS backend", transport::default_backend())
       .option("domain", "D", "DDS domain id, 0..82", "0")
-      .option("seconds", "S", "stop after this many seconds", "60");
+      .option("seconds", "S", "stop after this many seconds", "60")
+      .option("mode", "MODE",
+              "invalid, huge-control, nan-control, future-step, forged-state, forged-status, copied-status, "
+              "forged-joins or forged-config",
+              "invalid")
+      .option("agents", "N", "ids 0..N-1 whose bodies the control modes overhear", "10")
+      .option("count", "K", "forged-joins: how many join requests", "10")
+      .option("offset", "X", "forged-state: added to the x component of --field", "0.5")
+      .option("field", "q|p", "forged-state: forge the position (m) or the velocity (m/s)", "q")
+      .option("ahead", "0|1", "forged-state: forge from the body, before the sender (1), or from its state, after it (0)", "1")
+      .option("cells", "all|quadrants",
+              "state modes: partition \"all\" (Single-CoM) or the four cells around the origin of a run with "
+              "--cells S,0,1,1 (S beyond the flock's extent)",
+              "all");
   std::unique_ptr<transport::Participant> participant;
   long long seconds = 0;
+  int agents = 0, count = 0, ahead = 0;
+  double offset = 0.0;
+  std::string mode, cells, field;
   try {
     if (!cl.parse(argc - 1, argv + 1)) return 0;
     seconds = cl.get_int("seconds", 1, 3600);
+    mode = cl.get("mode");
+    const std::set<std::string> modes{"invalid",       "huge-control",  "nan-control",  "future-step",  "forged-state",
+                                      "forged-status", "copied-status", "forged-joins", "forged-config"};
+    if (!modes.count(mode)) throw std::invalid_argument("unknown --mode '" + mode + "' (see --help)");
+    agents = static_cast<int>(cl.get_int("agents", 1, 10000));
+    count = static_cast<int>(cl.get_int("count", 1, 10000));
+    ahead = static_cast<int>(cl.get_int("ahead", 0, 1));
+    offset = cl.get_double("offset");
+    field = cl.get("field");
+    if (field != "q" && field != "p") throw std::invalid_argument("--field must be q or p, got '" + field + "'");
+    cells = cl.get("cells");
+    if (cells != "all" && cells != "quadrants")
+      throw std::invalid_argument("--cells must be all or quadrants, got '" + cells + "'");
     const auto domains = transport::domain_ports::valid_domain_range();
     participant = transport::create_participant(
         cl.get("dds"), transport::ParticipantConfig::from_environment(
@@ -33,20 +259,23 @@ int main(int argc, char** argv) {
     std::cerr << "flocktrack-rogue: " << e.what() << "\n";
     return 2;
   }
-  const auto& stop = io::install_stop_handler();
-  auto writer = participant->create_writer<transport::NeighborState>({"all"});
-  const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
-  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(seconds);
-  long sent = 0;
-  for (std::uint32_t step = 0; !stop.load() && std::chrono::steady_clock::now() < until; ++step) {
-    for (std::uint32_t k = 0; k < 300; ++k) {
-      writer->write({1000, k, {nan, 0, 0}, {0, 0, 0}});
-      writer->write({1001, k, {1, 2, 0}, {inf, 0, 0}});
-      writer->write({1002, k, {1e300, 2, 0}, {0, 0, 0}});
-      sent += 3;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  Attack a{*participant, Clock::now() + std::chrono::seconds(seconds), io::install_stop_handler()};
+  if (mode == "invalid") invalid_states(a);
+  else if (mode == "huge-control") forged_controls(a, agents, 1e300);
+  else if (mode == "nan-control") forged_controls(a, agents, std::numeric_limits<double>::quiet_NaN());
+  else if (mode == "future-step")
+    forged_states(a, cells, [](NeighborState& s) {
+      s.step += 100;
+    });
+  else if (mode == "forged-state") {
+    auto forge = [&](NeighborState& s) { (field == "q" ? s.q : s.p)[0] += offset; };
+    if (ahead) forged_states_ahead(a, cells, agents, forge);
+    else forged_states(a, cells, forge);
   }
-  std::cout << "flocktrack-rogue: sent " << sent << " invalid samples\n";
+  else if (mode == "forged-status") statuses(a, false);
+  else if (mode == "copied-status") statuses(a, true);
+  else if (mode == "forged-joins") joins(a, count);
+  else config(a);
+  std::cout << "flocktrack-rogue: " << mode << ": sent " << a.sent << " samples\n";
   return 0;
 }

@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# Issue 17 item 6: RunStatus{Aborted} every 200 ms from outside the run.
+# forged-status (another run id): agents ignore a status of another run (and
+# say so once). copied-status (the run's own id, read from ft_config): what
+# must hold is the same, the run equals flocktrack sim.
+source "$(dirname "$0")/lib.sh"
+source "$(dirname "$0")/rogue_lib.sh"
+DOMAIN=$1 DDS=$2 MODE=${3:-forged-status}
+fresh_work
+flock_sim single
+start_rogue --mode "$MODE"
+flock_run single
+stop_rogue
+expect_unharmed
+if [ "$MODE" = copied-status ]; then
+  echo "PASS: copied-status: the run's own id in a forged Aborted status changed nothing"
+  exit 0
+fi
+warned=$(grep -l "ignored a run status of another run" "$WORK"/run/logs/agent-*.log | wc -l)
+[ "$warned" -gt 0 ] || fail "no agent saw the forged status (rogue: $(cat "$WORK/rogue.txt"))"
+echo "PASS: $warned of $AGENTS agents ignored the forged Aborted status; trajectories unchanged"
