@@ -121,6 +121,9 @@ class Session {
     token_ = random_token();
     join_writer_->write({token_, static_cast<std::int32_t>(getpid()), host_name()});
     const Wait w = wait_until([&] { return id_ >= 0; }, Clock::now() + options_.join_timeout, "an id from the world");
+    if (w == Wait::Ended && !stop_.load())
+      return fail("the run ended before this agent got an id (the world's " + std::to_string(config_.agents) +
+                  " slots were taken)");
     if (w != Wait::Ready) return w;
     spdlog::info("agent {}: joined as id {} ({} law, {} agents)", getpid(), id_, config_.law, config_.agents);
     // My body alone: a subtopic per agent, so discovery never shows me the others' body writers.

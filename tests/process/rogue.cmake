@@ -12,16 +12,10 @@ flocktrack_process_test(process.rogue.forged_config rogue_config.sh process 600 
 # Forged velocities, Multi-CoM: the values checksum turns each use into a counted miss.
 flocktrack_process_test(process.rogue.forged_state rogue_forged_state.sh process 600 58 ${rogue_dds} multi p 1)
 
-# Attacks the runtime does not withstand yet (reported with issue 17; each
-# fails today). Enable each once its runtime fix is in.
-#  - joins after: the world reads ft_join only until its n slots are full, so
-#    later requests are neither refused nor counted (join_requests_refused 0).
-#  - joins before: the same, and a real agent left without a slot exits 0.
+# Attacks the runtime does not withstand yet: they need identities bound to
+# participants (issue 14: DDS Security, the world binding ids to GUIDs).
 #  - copied-status: run_id is public (ft_config); Aborted with the run's own
 #    id ends the agents, which exit 0; the world drops them and "completes".
-#  - forged_state_single: Single-CoM's centre of mass uses every agent's
-#    state but the checksum covers only those within r: a forged far state
-#    makes an honest control "rejected", and the agent is dropped.
 #  - forged_position: a forged q that moves a true neighbour beyond r, kept
 #    first, makes the real state "conflicting": the agent waits forever.
 flocktrack_process_test(process.rogue.joins_after rogue_joins.sh process 600 59 ${rogue_dds} after)
@@ -29,5 +23,4 @@ flocktrack_process_test(process.rogue.joins_before rogue_joins.sh process 600 59
 flocktrack_process_test(process.rogue.copied_status rogue_status.sh process 600 64 ${rogue_dds} copied-status)
 flocktrack_process_test(process.rogue.forged_state_single rogue_forged_state.sh process 600 64 ${rogue_dds} single p 1)
 flocktrack_process_test(process.rogue.forged_position rogue_forged_state.sh process 600 64 ${rogue_dds} multi q 1)
-set_tests_properties(process.rogue.joins_after process.rogue.joins_before process.rogue.copied_status
-                     process.rogue.forged_state_single process.rogue.forged_position PROPERTIES DISABLED TRUE)
+set_tests_properties(process.rogue.copied_status process.rogue.forged_position PROPERTIES DISABLED TRUE)

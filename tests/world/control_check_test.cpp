@@ -93,6 +93,17 @@ TEST(ControlCheck, ForgedNeighbourValuesChangeTheChecksum) {
   EXPECT_EQ(check_control(c, f.truth, 1, true), ControlVerdict::Inexact);
 }
 
+TEST(ControlCheck, WhereTheChecksumDoesNotCoverTheInputsAnotherUIsInexact) {
+  // Single-CoM: a forged far state moves the flock's mean, not the checksum.
+  Fixture f;
+  transport::Control c = f.honest(1);
+  c.u[0] = std::nextafter(c.u[0], 1e9);
+  EXPECT_EQ(check_control(c, f.truth, 1, true, false), ControlVerdict::Inexact);
+  EXPECT_EQ(check_control(f.honest(1), f.truth, 1, true, false), ControlVerdict::Exact);
+  c.u[0] = 1e300;
+  EXPECT_EQ(check_control(c, f.truth, 1, true, false), ControlVerdict::Rejected);
+}
+
 TEST(ControlCheck, AStepWithADropIsNeverExact) {
   Fixture f;
   EXPECT_EQ(check_control(f.honest(0), f.truth, 0, false), ControlVerdict::Inexact);

@@ -28,13 +28,15 @@ StepTruth step_truth(const FlockModel& model, std::span<const AgentState> agents
   return t;
 }
 
-ControlVerdict check_control(const transport::Control& c, const StepTruth& truth, int index, bool exact_possible) {
+ControlVerdict check_control(const transport::Control& c, const StepTruth& truth, int index, bool exact_possible,
+                             bool checksum_covers_inputs) {
   const Vec u(c.u[0], c.u[1], c.u[2]);
   if (!u.allFinite() || !(u.norm() <= truth.u_bound)) return ControlVerdict::Rejected;
   const bool true_set = c.neighbour_count == truth.neighbour_count[index] &&
                         c.neighbour_checksum == truth.neighbour_checksum[index];
   if (!exact_possible || !true_set) return ControlVerdict::Inexact;
-  return u == truth.u[index] ? ControlVerdict::Exact : ControlVerdict::Rejected;
+  if (u == truth.u[index]) return ControlVerdict::Exact;
+  return checksum_covers_inputs ? ControlVerdict::Rejected : ControlVerdict::Inexact;
 }
 
 }  // namespace flocktrack::world

@@ -330,7 +330,9 @@ class WorldSession {
     const int i = s.index_of(c.id);
     if (i < 0) return reject(c, "a control for an id not in the flock");
     if (!s.waiting_for(i)) return;  // a repeat
-    switch (check_control(c, s.truth, i, s.dropped == 0)) {
+    // Single-CoM's mean uses every agent's state, which the checksum (the
+    // in-range neighbours) does not cover: a u that differs is inexact, not forged.
+    switch (check_control(c, s.truth, i, s.dropped == 0, options_.law != Law::SingleCom)) {
       case ControlVerdict::Exact: ++exact_; break;
       case ControlVerdict::Inexact: ++inexact_; break;
       case ControlVerdict::Rejected:
@@ -389,6 +391,11 @@ class WorldSession {
       return Outcome::Ended;
     }
     heartbeat(k, false);
+    if (sim_) {  // after the joins: later requests are refused and counted, never ignored
+      late_joins_.clear();
+      join_reader_->take(late_joins_);
+      for (const auto& j : late_joins_) admit(j);
+    }
     foreign_.clear();
     config_reader_->take(foreign_);
     for (const auto& c : foreign_) {
@@ -470,6 +477,7 @@ class WorldSession {
   std::map<std::uint64_t, int> tokens_;
   std::set<std::uint64_t> refused_;
   std::vector<transport::RunConfig> foreign_;
+  std::vector<transport::JoinRequest> late_joins_;
 
   std::optional<Simulation> sim_;
   std::optional<io::RunRecorder> recorder_;

@@ -38,7 +38,12 @@ StepTruth step_truth(const FlockModel& model, std::span<const AgentState> agents
 
 // `exact_possible` is false on a step where an agent was dropped: then a
 // neighbour state may be missing for reasons the barrier allows, and
-// Single-CoM's mean may lack the dropped agent.
-ControlVerdict check_control(const transport::Control& c, const StepTruth& truth, int index, bool exact_possible);
+// Single-CoM's mean may lack the dropped agent. `checksum_covers_inputs` is
+// false where u depends on states the neighbour checksum does not cover
+// (Single-CoM's mean of the whole flock): a u other than the world's is then
+// inexact rather than rejected, since a forged far state, not the agent,
+// may have moved it.
+ControlVerdict check_control(const transport::Control& c, const StepTruth& truth, int index, bool exact_possible,
+                             bool checksum_covers_inputs = true);
 
 }  // namespace flocktrack::world
