@@ -98,10 +98,10 @@ TEST(NeighbourInbox, RejectsItsOwnIdAndNegativeIds) {
   EXPECT_TRUE(inbox.current().empty());
 }
 
-TEST(NeighbourInbox, TheSameStateAgainIsKeptOnce) {
+TEST(NeighbourInbox, TheSameStateAgainIsADuplicateKeptOnce) {
   NeighbourInbox inbox = inbox_at(2);
   EXPECT_EQ(inbox.offer(state(7, 2)), Offer::Kept);
-  EXPECT_EQ(inbox.offer(state(7, 2)), Offer::Kept);
+  EXPECT_EQ(inbox.offer(state(7, 2)), Offer::Duplicate);
   EXPECT_EQ(inbox.current().size(), 1u);
 }
 
