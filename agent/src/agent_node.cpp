@@ -41,9 +41,6 @@ std::string host_name() {
   return buf;
 }
 
-// The first repeat after a reader matched: short, see repeat_if_due().
-constexpr Backoff::Duration kAfterMatch{2000};
-
 // When a wait has lasted long enough that a missing DDS match, not a lost
 // sample, is the likely cause: after 2 s, then doubling up to 32 s.
 class Renewal {
@@ -334,11 +331,8 @@ class Session {
     const auto now = Clock::now();
     const std::uint64_t matches = exchange_->reader_matches() + control_writer_->reader_matches();
     if (matches != matches_seen_) {
-      // Due now, then soon again: the writer side of a match may complete
-      // before the reader side, which drops what comes first.
       matches_seen_ = matches;
-      repeat_ = Backoff(kAfterMatch, options_.repeat_cap);
-      repeat_.restart(now - kAfterMatch);
+      repeat_ = Backoff::after_late_match(now, options_.repeat_cap);
     }
     if (!repeat_.due(now)) return;
     exchange_->publish(state_);

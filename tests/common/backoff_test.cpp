@@ -35,6 +35,20 @@ TEST(Backoff, FirstRepeatIsTwiceTheStepTimeWithinFloorAndCap) {
   EXPECT_EQ(Backoff::first_repeat(milliseconds(5000), floor, cap), cap);
 }
 
+TEST(Backoff, AfterALateMatchDueNowThenAtTwoFourEightMs) {
+  const auto t0 = Backoff::Clock::time_point{} + std::chrono::hours(1);
+  Backoff b = Backoff::after_late_match(t0, milliseconds(500));
+  EXPECT_TRUE(b.due(t0));
+  std::vector<long> gaps;
+  auto t = t0;
+  for (int i = 0; i < 3; ++i) {
+    b.sent(t);
+    gaps.push_back(std::chrono::duration_cast<std::chrono::microseconds>(b.next_due() - t).count());
+    t = b.next_due();
+  }
+  EXPECT_EQ(gaps, (std::vector<long>{4000, 8000, 16000}));
+}
+
 TEST(HealthyStepTime, IsTheShortestOfTheLast32Steps) {
   HealthyStepTime t;
   EXPECT_EQ(t.get(), milliseconds(0));

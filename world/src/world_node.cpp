@@ -31,7 +31,6 @@ double seconds_since(Clock::time_point t) { return std::chrono::duration<double>
 
 constexpr milliseconds kHeartbeat{500};  // agents give up on a world silent for --world-timeout (5 s)
 constexpr milliseconds kLivenessEvery{250};
-constexpr Backoff::Duration kAfterMatch{2000};  // first body re-send after a late match
 
 // One joined agent.
 struct Slot {
@@ -291,12 +290,7 @@ class WorldSession {
         const std::uint64_t matches = slot.body_writer->reader_matches();
         const bool late_match = matches != slot.matches_seen;
         slot.matches_seen = matches;
-        if (late_match) {
-          // Due now, then soon again: the writer side of a match may
-          // complete before the reader side, which drops what comes first.
-          s.resend[i] = Backoff(kAfterMatch, options_.repeat_cap);
-          s.resend[i].restart(now - kAfterMatch);
-        }
+        if (late_match) s.resend[i] = Backoff::after_late_match(now, options_.repeat_cap);
         if (revised || s.resend[i].due(now)) {
           ++body_resends_;
           send_body(s, static_cast<int>(i), target, k);

@@ -33,6 +33,16 @@ class Backoff {
     interval_ = first_;
     due_ = now + interval_;
   }
+  // After a reader matched the writer late: due now, then again 4, 8, 16 ms…
+  // apart, up to `cap`. The writer side of a match completes before the
+  // reader side, which drops what arrives first, so one re-send is not enough.
+  static Backoff after_late_match(Clock::time_point now, Duration cap) {
+    constexpr Duration kFirst{2000};
+    Backoff b(kFirst, cap);
+    b.restart(now - kFirst);
+    return b;
+  }
+
   bool due(Clock::time_point now) const { return now >= due_; }
   // A repeat was sent at `now`: the next one waits twice as long (up to cap).
   void sent(Clock::time_point now) {
