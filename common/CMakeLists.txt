@@ -7,6 +7,7 @@ add_library(flocktrack_common
   src/flock.cpp
   src/flock_metrics.cpp
   src/initial_state.cpp
+  src/com_consensus.cpp
 )
 add_library(flocktrack::common ALIAS flocktrack_common)
 target_include_directories(flocktrack_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -28,10 +28,13 @@ Vec flocking_terms(const ControlInput& in, const FlockParams& fp, const Gains& g
 Vec control(Law law, const ControlInput& in, const FlockParams& fp, const Gains& g) {
   if (law == Law::SingleCom && in.flock_com == nullptr)
     throw std::invalid_argument("Single-CoM control needs the flock's CoM");
+  if (law == Law::Consensus && in.com_estimate == nullptr)
+    throw std::invalid_argument("consensus control needs the agent's CoM estimate");
   Vec u = flocking_terms(in, fp, g);
-  const CentreOfMass com = law == Law::SingleCom  ? *in.flock_com
-                           : law == Law::MultiCom ? local_centre_of_mass(in.self, in.neighbours)
-                                                  : CentreOfMass{};
+  const CentreOfMass com = law == Law::SingleCom   ? *in.flock_com
+                           : law == Law::Consensus ? *in.com_estimate
+                           : law == Law::MultiCom  ? local_centre_of_mass(in.self, in.neighbours)
+                                                   : CentreOfMass{};
   detail::add_tracking_terms(u, law, in.self, in.target, com, g);
   return u;
 }

@@ -1,12 +1,19 @@
 #include "flocktrack/common/flock.hpp"
 
+#include <stdexcept>
+#include <string>
+
 #include "law_terms.hpp"
 
 namespace flocktrack {
 
 void compute_controls(const FlockModel& model, std::span<const AgentState> agents, const NeighbourLists& neighbours,
-                      const TargetState& target, std::vector<Vec>& u, std::vector<AgentState>& scratch) {
+                      const TargetState& target, std::vector<Vec>& u, std::vector<AgentState>& scratch,
+                      std::span<const CentreOfMass> com_estimates) {
   const std::size_t n = agents.size();
+  if (model.law == Law::Consensus && com_estimates.size() != n)
+    throw std::invalid_argument("compute_controls: " + std::to_string(com_estimates.size()) +
+                                " CoM estimates for " + std::to_string(n) + " agents");
   const FlockParams& fp = model.params;
   const Gains& g = model.gains;
 
@@ -35,7 +42,7 @@ void compute_controls(const FlockModel& model, std::span<const AgentState> agent
     const AgentState& self = agents[i];
     Vec ui = g.c1_alpha * scratch[i].q + g.c2_alpha * scratch[i].p;
     detail::add_beta_terms(ui, self.q, self.p, model.obstacles, fp, g);
-    CentreOfMass com = flock_com;
+    CentreOfMass com = model.law == Law::Consensus ? com_estimates[i] : flock_com;
     if (model.law == Law::MultiCom) {
       const auto list = neighbours.of(static_cast<int>(i));
       com = detail::local_com(self, list.size(), [&](std::size_t k) -> const AgentState& { return agents[list[k]]; });

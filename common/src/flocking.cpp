@@ -44,6 +44,7 @@ std::string_view law_name(Law law) {
     case Law::NoCom: return "nocom";
     case Law::SingleCom: return "single";
     case Law::MultiCom: return "multi";
+    case Law::Consensus: return "consensus";
   }
   return "unknown";
 }
@@ -52,6 +53,7 @@ std::optional<Law> parse_law(std::string_view name) {
   if (name == "nocom") return Law::NoCom;
   if (name == "single") return Law::SingleCom;
   if (name == "multi") return Law::MultiCom;
+  if (name == "consensus") return Law::Consensus;
   return std::nullopt;
 }
 

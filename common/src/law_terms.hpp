@@ -62,6 +62,9 @@ inline void add_tracking_terms(Vec& u, Law law, const AgentState& self, const Ta
     case Law::SingleCom:
       u += -g.c1_sc * (com.q - mt.q) - g.c2_sc * (com.p - mt.p);
       break;
+    case Law::Consensus:  // eq. (13) with the agent's estimate as `com`
+      u += -g.c1_sc * (com.q - mt.q) - g.c2_sc * (com.p - mt.p);
+      break;
     case Law::MultiCom:
       u += -g.c1_mc * (com.q - mt.q) - g.c2_mc * (com.p - mt.p);
       break;

@@ -8,10 +8,10 @@
 namespace flocktrack::world {
 
 StepTruth step_truth(const FlockModel& model, std::span<const AgentState> agents, const NeighbourLists& neighbours,
-                     const TargetState& target) {
+                     const TargetState& target, std::span<const CentreOfMass> com_estimates) {
   StepTruth t;
   std::vector<AgentState> scratch;
-  compute_controls(model, agents, neighbours, target, t.u, scratch);
+  compute_controls(model, agents, neighbours, target, t.u, scratch, com_estimates);
   const std::size_t n = agents.size();
   t.neighbour_count.resize(n);
   t.neighbour_checksum.resize(n);

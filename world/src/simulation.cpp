@@ -45,7 +45,7 @@ Simulation::Simulation(const io::Scenario& scenario, Law law, std::vector<AgentS
 TargetState Simulation::target_now() const { return target::state_at(*scenario_.target, time(), scenario_.dt); }
 
 void Simulation::step() {
-  compute_controls(model_, agents_, neighbours_, target_now(), u_, scratch_);
+  compute_controls(model_, agents_, neighbours_, target_now(), u_, scratch_, consensus_.estimates());
   advance(u_);
 }
 
@@ -64,8 +64,9 @@ void Simulation::advance(std::span<const Vec> u) {
 void Simulation::remove_agent(int id) {
   const auto it = std::find_if(agents_.begin(), agents_.end(), [&](const AgentState& a) { return a.id == id; });
   if (it == agents_.end()) return;
+  consensus_.forget(it->id);  // this step's estimates stand; no second round
   agents_.erase(it);
-  refresh_neighbours();
+  grid_.find(agents_, model_.params.r, model_.dimensions, neighbours_);
 }
 
 FlockMetrics Simulation::metrics() const {
@@ -83,6 +84,9 @@ void Simulation::check_bounds(std::span<const AgentState> state, int step) {
   }
 }
 
-void Simulation::refresh_neighbours() { grid_.find(agents_, model_.params.r, model_.dimensions, neighbours_); }
+void Simulation::refresh_neighbours() {
+  grid_.find(agents_, model_.params.r, model_.dimensions, neighbours_);
+  if (model_.law == Law::Consensus) consensus_.update(agents_, neighbours_);
+}
 
 }  // namespace flocktrack::world

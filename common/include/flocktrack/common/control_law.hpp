@@ -2,6 +2,7 @@
 //   No-CoM      eq. (9)
 //   Single-CoM  eq. (13): adds −c_sc(q̄ − q_mt) − c_sc(p̄ − p_mt), CoM of all
 //   Multi-CoM   eq. (14): adds the same with the CoM of i and its α-neighbours (15)
+//   Consensus   eq. (13) with i's consensus estimate of the CoM (com_consensus.hpp)
 // Neighbour terms are summed in ascending id order in every host, so the
 // engine and the distributed agents produce identical bits.
 #pragma once
@@ -39,13 +40,15 @@ struct ControlInput {
   const TargetState& target;
   // Single-CoM only: the CoM of the whole flock (see flock_centre_of_mass).
   const CentreOfMass* flock_com = nullptr;
+  // Consensus only: this agent's estimate of the flock's CoM (com_consensus.hpp).
+  const CentreOfMass* com_estimate = nullptr;
 };
 
 // f_i^α + f_i^β: the flocking part shared by all three laws.
 Vec flocking_terms(const ControlInput& in, const FlockParams& fp, const Gains& g);
 
 // u_i for the given law. Throws std::invalid_argument for Single-CoM
-// without flock_com.
+// without flock_com and for Consensus without com_estimate.
 Vec control(Law law, const ControlInput& in, const FlockParams& fp, const Gains& g);
 
 // CoM of self and its neighbours, summed in ascending id order (eq. 15).

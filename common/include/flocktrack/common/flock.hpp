@@ -21,8 +21,12 @@ struct FlockModel {
 // u for every agent. `agents` sorted by ascending id; `neighbours` from
 // NeighbourGrid::find on the same array. Bit-identical to control() for each
 // agent. `scratch` is reused between calls (it holds the per-agent α sums).
+// `com_estimates` (Consensus only, else ignored): each agent's estimate of
+// the flock's CoM, by index (FlockConsensus::estimates()); throws
+// std::invalid_argument if its size is not the agents'.
 void compute_controls(const FlockModel& model, std::span<const AgentState> agents, const NeighbourLists& neighbours,
-                      const TargetState& target, std::vector<Vec>& u, std::vector<AgentState>& scratch);
+                      const TargetState& target, std::vector<Vec>& u, std::vector<AgentState>& scratch,
+                      std::span<const CentreOfMass> com_estimates = {});
 
 // Semi-implicit Euler: p ← p + u·dt, then q ← q + p·dt.
 inline void integrate(AgentState& agent, const Vec& u, double dt) {

@@ -9,9 +9,11 @@
 
 namespace flocktrack {
 
-enum class Law { NoCom, SingleCom, MultiCom };
+// Consensus: eq. (13) with each agent's consensus estimate of the flock's
+// CoM (com_consensus.hpp) in place of the true mean; Single-CoM's gains.
+enum class Law { NoCom, SingleCom, MultiCom, Consensus };
 
-std::string_view law_name(Law law);  // "nocom", "single", "multi"
+std::string_view law_name(Law law);  // "nocom", "single", "multi", "consensus"
 std::optional<Law> parse_law(std::string_view name);
 
 // Lattice and σ-norm parameters. Derived σ-values are computed once by

@@ -33,8 +33,10 @@ struct StepTruth {
   double u_bound = 0.0;
 };
 
+// `com_estimates`: law Consensus only, the world's own run of every agent's
+// estimator (Simulation::com_estimates()).
 StepTruth step_truth(const FlockModel& model, std::span<const AgentState> agents, const NeighbourLists& neighbours,
-                     const TargetState& target);
+                     const TargetState& target, std::span<const CentreOfMass> com_estimates = {});
 
 // `exact_possible` is false on a step where an agent was dropped: then a
 // neighbour state may be missing for reasons the barrier allows, and

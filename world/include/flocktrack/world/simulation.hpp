@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "flocktrack/common/com_consensus.hpp"
 #include "flocktrack/common/flock.hpp"
 #include "flocktrack/common/flock_metrics.hpp"
 #include "flocktrack/io/scenario.hpp"
@@ -45,6 +46,9 @@ class Simulation {
   std::span<const AgentState> agents() const { return agents_; }
   const NeighbourLists& neighbours() const { return neighbours_; }
   const FlockModel& model() const { return model_; }
+  // Law Consensus: every agent's CoM estimate for the current step, by index
+  // into agents() (empty for the other laws).
+  std::span<const CentreOfMass> com_estimates() const { return consensus_.estimates(); }
 
   // The target state the next step's controls use (at time()).
   TargetState target_now() const;
@@ -61,7 +65,7 @@ class Simulation {
   FlockMetrics metrics() const;
 
  private:
-  void refresh_neighbours();
+  void refresh_neighbours();  // and, for Consensus, the estimates
   // Throws StateDiverged naming the first agent of `state` out of bounds.
   static void check_bounds(std::span<const AgentState> state, int step);
 
@@ -70,6 +74,7 @@ class Simulation {
   std::vector<AgentState> agents_;
   NeighbourGrid grid_;
   NeighbourLists neighbours_;
+  FlockConsensus consensus_;
   std::vector<Vec> u_;
   std::vector<AgentState> scratch_;
   std::vector<AgentState> next_;  // advance() integrates here, then swaps
