@@ -50,7 +50,7 @@ std::uint64_t serialized_size(const Body&) {
 }
 
 std::uint64_t serialized_size(const NeighborState&) {
-  return CdrSize().prim(4).prim(4).doubles(2 * 3).total();
+  return CdrSize().prim(4).prim(4).doubles(4 * 3).prim(4).total();
 }
 
 std::uint64_t serialized_size(const Control&) {

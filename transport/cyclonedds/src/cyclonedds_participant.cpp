@@ -160,12 +160,18 @@ struct Mapping<Topic::State> {
     c.step = m.step;
     put(m.q, c.q);
     put(m.p, c.p);
+    put(m.estimate_q, c.estimate_q);
+    put(m.estimate_p, c.estimate_p);
+    c.degree = m.degree;
   }
   static void from_c(const C& c, Msg& m) {
     m.id = c.id;
     m.step = c.step;
     get(c.q, m.q);
     get(c.p, m.p);
+    get(c.estimate_q, m.estimate_q);
+    get(c.estimate_p, m.estimate_p);
+    m.degree = c.degree;
   }
 };
 

@@ -69,6 +69,9 @@ inline void to_dds(const NeighborState& m, gen::NeighborState& d) {
   d.step(m.step);
   d.q(m.q);
   d.p(m.p);
+  d.estimate_q(m.estimate_q);
+  d.estimate_p(m.estimate_p);
+  d.degree(m.degree);
 }
 inline void to_dds(const Control& m, gen::Control& d) {
   d.id(m.id);
@@ -125,6 +128,9 @@ inline void from_dds(const gen::NeighborState& d, NeighborState& m) {
   m.step = d.step();
   m.q = d.q();
   m.p = d.p();
+  m.estimate_q = d.estimate_q();
+  m.estimate_p = d.estimate_p();
+  m.degree = d.degree();
 }
 inline void from_dds(const gen::Control& d, Control& m) {
   m.id = d.id();

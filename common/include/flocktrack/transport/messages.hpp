@@ -26,7 +26,7 @@ struct Assignment {
 
 // world -> agents: everything an agent needs to compute its control.
 // scenario_text is the protobuf text of the validated scenario (gains,
-// lattice, obstacles, ...); law is "nocom", "single" or "multi".
+// lattice, obstacles, ...); law is "nocom", "single", "multi" or "consensus".
 struct RunConfig {
   std::uint64_t run_id = 0;
   std::string scenario_text;
@@ -58,12 +58,17 @@ struct Body {
   std::int32_t alive = 0;                // agents in the flock at this step
 };
 
-// agent -> agents in range: the state it used for `step`.
+// agent -> agents in range: the state it used for `step`. Law consensus adds
+// its consensus share (common/.../com_consensus.hpp): z_i(k) of the flock's
+// CoM and its α-degree |N_i(k)|; the other laws leave them zero.
 struct NeighborState {
   std::int32_t id = -1;
   std::uint32_t step = 0;
   Vec3 q{};
   Vec3 p{};
+  Vec3 estimate_q{};
+  Vec3 estimate_p{};
+  std::int32_t degree = 0;
 };
 
 // What an agent's transport did during one step, reported to the world.
