@@ -11,6 +11,7 @@
 #include "flocktrack/agent/neighbour_inbox.hpp"
 #include "flocktrack/agent/state_exchange.hpp"
 #include "flocktrack/common/backoff.hpp"
+#include "flocktrack/common/com_consensus.hpp"
 #include "flocktrack/common/control_law.hpp"
 #include "flocktrack/common/flocking.hpp"
 #include "flocktrack/io/scenario.hpp"
@@ -165,6 +166,7 @@ class Session {
     // coordinates. Every agent of step k uses the same target position.
     exchange_->follow(self_.q - to_vec(body_.target_q));
     state_ = {id_, k_, body_.q, body_.p};
+    if (law_ == Law::Consensus) share_consensus();
     exchange_->publish(state_);
     published_ = true;
     restart_repeats();
@@ -205,7 +207,8 @@ class Session {
                 [](const AgentState& a, const AgentState& b) { return a.id < b.id; });
       com = flock_centre_of_mass(everyone_states_);
     }
-    const ControlInput in{self_, neighbours_, model_.obstacles, target, everyone_ ? &com : nullptr};
+    ControlInput in{self_, neighbours_, model_.obstacles, target, everyone_ ? &com : nullptr};
+    if (law_ == Law::Consensus) in.com_estimate = &refine_consensus();
     const Vec u = control(law_, in, model_.params, model_.gains);
 
     const auto now_load = p_.counters().snapshot();
@@ -234,6 +237,29 @@ class Session {
   // ---- the barrier ------------------------------------------------------------
 
   // Step-k neighbours within r (ascending id) and, for Single-CoM, everyone.
+  // Law consensus (com_consensus.hpp): z_i(k) and d_i(k) ride in the state;
+  // d_i(k) is the world's true |N_i(k)|, the count the barrier waits for.
+  void share_consensus() {
+    share_.z = have_estimate_ ? consensus_prediction(self_, estimated_at_, estimate_) : consensus_start(self_);
+    share_.degree = body_.expected_neighbours;
+    state_.estimate_q = to_vec3(share_.z.q);
+    state_.estimate_p = to_vec3(share_.z.p);
+    state_.degree = share_.degree;
+  }
+
+  // x_i(k) from the α-neighbours' shares, in ascending id order as neighbours_.
+  const CentreOfMass& refine_consensus() {
+    heard_.clear();
+    for (const AgentState& nb : neighbours_) {
+      const NeighborState& s = inbox_->current().at(nb.id);
+      heard_.push_back({{to_vec(s.estimate_q), to_vec(s.estimate_p)}, s.degree});
+    }
+    estimate_ = consensus_refine(share_, heard_);
+    estimated_at_ = self_;
+    have_estimate_ = true;
+    return estimate_;
+  }
+
   void collect(std::vector<AgentState>& in_range, std::vector<AgentState>& all) const {
     in_range.clear();
     all.clear();
@@ -402,6 +428,12 @@ class Session {
   bool published_ = false;  // a state was published: repeats may be due
   std::uint64_t matches_seen_ = 0;
   std::vector<AgentState> neighbours_, everyone_states_;
+  // law consensus: this agent's share, estimate x_i and the state it was made at
+  ConsensusShare share_;
+  std::vector<ConsensusShare> heard_;
+  CentreOfMass estimate_;
+  AgentState estimated_at_;
+  bool have_estimate_ = false;
 
   bool ended_ = false;
   Clock::time_point world_seen_ = Clock::now();

@@ -175,7 +175,7 @@ class WorldSession {
     const TargetState target = sim_->target_now();
     StepState s;
     s.agents.assign(sim_->agents().begin(), sim_->agents().end());
-    s.truth = step_truth(sim_->model(), s.agents, sim_->neighbours(), target);
+    s.truth = step_truth(sim_->model(), s.agents, sim_->neighbours(), target, sim_->com_estimates());
     const std::size_t n = s.agents.size();
     s.expected = s.truth.neighbour_count;
     s.control.resize(n);
@@ -324,9 +324,11 @@ class WorldSession {
     const int i = s.index_of(c.id);
     if (i < 0) return reject(c, "a control for an id not in the flock");
     if (!s.waiting_for(i)) return;  // a repeat
-    // Single-CoM's mean uses every agent's state, which the checksum (the
-    // in-range neighbours) does not cover: a u that differs is inexact, not forged.
-    switch (check_control(c, s.truth, i, s.dropped == 0, options_.law != Law::SingleCom)) {
+    // Single-CoM's mean uses every agent's state, and consensus the
+    // neighbours' estimates, which the checksum (the in-range neighbours'
+    // states) does not cover: a u that differs is inexact, not forged.
+    const bool covered = options_.law != Law::SingleCom && options_.law != Law::Consensus;
+    switch (check_control(c, s.truth, i, s.dropped == 0, covered)) {
       case ControlVerdict::Exact: ++exact_; break;
       case ControlVerdict::Inexact: ++inexact_; break;
       case ControlVerdict::Rejected:
