@@ -4,6 +4,8 @@ add_library(flocktrack_agent
   src/state_exchange.cpp
   src/neighbour_inbox.cpp
   src/agent_node.cpp
+  src/fresh_states.cpp
+  src/realtime_agent.cpp
 )
 add_library(flocktrack::agent ALIAS flocktrack_agent)
 target_include_directories(flocktrack_agent PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -6,6 +6,7 @@ add_library(flocktrack_world
   src/control_check.cpp
   src/agent_liveness.cpp
   src/world_node.cpp
+  src/realtime_world.cpp
 )
 add_library(flocktrack::world ALIAS flocktrack_world)
 target_include_directories(flocktrack_world PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -7,6 +7,7 @@
 #include <iostream>
 
 #include "flocktrack/agent/agent_node.hpp"
+#include "flocktrack/agent/realtime_agent.hpp"
 #include "flocktrack/io/cli.hpp"
 #include "flocktrack/io/stop_signal.hpp"
 #include "flocktrack/transport/backend.hpp"
@@ -25,8 +26,15 @@ int main(int argc, char** argv) {
       .option("join-timeout", "SECONDS", "wait this long for the world and an id", "120")
       .option("world-timeout", "SECONDS", "exit when the world has been silent this long (it heartbeats every 0.5 s)", "5")
       .option("cells", "SIDE,MARGIN,SLACK", "range-limited discovery: cell side, subscription margin beyond r, re-subscription slack (m), cells per region topic", "3,0,1,6")
+      .option("mode", "MODE", "lockstep, or realtime: no barrier, act on each body the world sends", "lockstep")
+      .option("control-hz", "H", "realtime: the world's body rate (simulated Hz), for the control's timing", "50")
+      .option("time-scale", "S", "realtime: simulated seconds per wall second", "1")
+      .option("max-state-age", "MS", "realtime: use no neighbour state older than this (simulated ms)", "100")
+      .option("stats", "FILE", "realtime: write the ages of the states used and the controls sent here at exit")
       .option("log-level", "LEVEL", "trace, debug, info, warn, error", "warn");
   agent::AgentOptions options;
+  agent::RealtimeAgentOptions realtime;
+  bool realtime_mode = false;
   std::unique_ptr<transport::Participant> participant;
   try {
     if (!cl.parse(argc - 1, argv + 1)) return 0;
@@ -39,6 +47,20 @@ int main(int argc, char** argv) {
       throw io::UsageError("--world-timeout must be 1..86400 seconds, got " + cl.get("world-timeout"));
     options.world_timeout = std::chrono::milliseconds(static_cast<long long>(world_timeout * 1000));
     options.cells = agent::parse_cell_scheme(cl.get("cells"));
+    const std::string mode = cl.get("mode");
+    if (mode != "lockstep" && mode != "realtime")
+      throw io::UsageError("--mode must be lockstep or realtime, got '" + mode + "'");
+    realtime_mode = mode == "realtime";
+    realtime.control_hz = cl.get_double("control-hz");
+    if (!(realtime.control_hz > 0.0 && realtime.control_hz <= 100000.0))
+      throw io::UsageError("--control-hz must be > 0 and <= 100000, got " + cl.get("control-hz"));
+    realtime.time_scale = cl.get_double("time-scale");
+    if (!(realtime.time_scale > 0.0 && realtime.time_scale <= 1000.0))
+      throw io::UsageError("--time-scale must be > 0 and <= 1000, got " + cl.get("time-scale"));
+    realtime.max_state_age_ms = cl.get_double("max-state-age");
+    if (!(realtime.max_state_age_ms >= 0.0 && realtime.max_state_age_ms <= 1e7))
+      throw io::UsageError("--max-state-age must be 0..1e7 ms, got " + cl.get("max-state-age"));
+    if (auto stats = cl.get_optional("stats")) realtime.stats = *stats;
     const auto range = transport::domain_ports::valid_domain_range();
     const int domain = static_cast<int>(cl.get_int("domain", range.first, range.last));
     const int max_participants = static_cast<int>(cl.get_int("max-participants", 2, transport::domain_ports::kMaxParticipants));
@@ -50,6 +72,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   const auto& stop = io::install_stop_handler();
+  if (realtime_mode) return agent::run_realtime_agent(*participant, options, realtime, stop);
   agent::AgentNode node(*participant, options);
   return node.run(stop);
 }

@@ -3,12 +3,14 @@
 // cleans up every child by PID.
 #include <fcntl.h>
 #include <poll.h>
+#include <sched.h>
 #include <signal.h>
 #include <sys/prctl.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cctype>
 #include <chrono>
 #include <cstring>
 #include <filesystem>
@@ -23,7 +25,9 @@
 
 #include "commands.hpp"
 #include "flocktrack/agent/cells.hpp"
+#include "flocktrack/common/age_histogram.hpp"
 #include "flocktrack/io/cli.hpp"
+#include "flocktrack/io/json.hpp"
 #include "flocktrack/io/scenario.hpp"
 #include "flocktrack/io/state_csv.hpp"
 #include "flocktrack/io/stop_signal.hpp"
@@ -103,7 +107,10 @@ int running(const std::vector<Child>& children) {
 // SIGTERM, then SIGKILL after `grace`, to every child still running.
 void stop_all(std::vector<Child>& children, std::chrono::milliseconds grace) {
   for (const Child& c : children)
-    if (c.exit_code < 0) kill(c.pid, SIGTERM);
+    if (c.exit_code < 0) {
+      kill(c.pid, SIGTERM);
+      kill(c.pid, SIGCONT);  // a paused (--pause) child acts on SIGTERM only once resumed
+    }
   const auto until = Clock::now() + grace;
   while (running(children) > 0 && Clock::now() < until) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
@@ -134,6 +141,131 @@ std::optional<double> json_number(const std::string& json, const std::string& ke
   } catch (const std::exception&) {
     return std::nullopt;
   }
+}
+
+// A launcher fault: K agents at simulated time T (kill), stopped for D wall
+// seconds (pause).
+struct Fault {
+  int count = 0;
+  double at_s = 0.0;
+  double duration_s = 0.0;  // pause only
+  bool done = false;
+};
+
+// "K@T" (kill) or "K@T,D" (pause); throws io::UsageError naming the value.
+Fault parse_fault(const std::string& option, const std::string& text, bool with_duration, int agents, double end_s) {
+  const std::string form = with_duration ? "K@T,D" : "K@T";
+  const auto at = text.find('@');
+  const auto comma = text.find(',');
+  Fault f;
+  try {
+    if (at == std::string::npos || (with_duration != (comma != std::string::npos))) throw std::invalid_argument(form);
+    std::size_t used = 0;
+    f.count = std::stoi(text.substr(0, at), &used);
+    if (used != at) throw std::invalid_argument(form);
+    const std::string t = text.substr(at + 1, with_duration ? comma - at - 1 : std::string::npos);
+    f.at_s = std::stod(t, &used);
+    if (used != t.size()) throw std::invalid_argument(form);
+    if (with_duration) {
+      const std::string d = text.substr(comma + 1);
+      f.duration_s = std::stod(d, &used);
+      if (used != d.size()) throw std::invalid_argument(form);
+    }
+  } catch (const std::exception&) {
+    throw io::UsageError("--" + option + " takes " + form + " (agents @ simulated seconds" +
+                         (with_duration ? ", wall seconds stopped" : "") + "), got '" + text + "'");
+  }
+  if (f.count < 1 || f.count >= agents)
+    throw io::UsageError("--" + option + " " + text + ": K must be 1.." + std::to_string(agents - 1) + " (one agent must stay)");
+  if (!(f.at_s >= 0.0 && f.at_s < end_s))
+    throw io::UsageError("--" + option + " " + text + ": T must be within the run, 0 <= T < " + std::to_string(end_s) + " s");
+  if (with_duration && !(f.duration_s > 0.0 && f.duration_s <= 3600.0))
+    throw io::UsageError("--" + option + " " + text + ": D must be > 0 and <= 3600 s");
+  return f;
+}
+
+// Runs a tool (no shell) and returns its exit code; its output goes to `log`.
+int run_tool(const std::vector<std::string>& argv, const fs::path& log) {
+  std::vector<char*> args;
+  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  const pid_t pid = fork();
+  if (pid < 0) return 127;
+  if (pid == 0) {
+    const int out = open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+    if (out >= 0) {
+      dup2(out, STDOUT_FILENO);
+      dup2(out, STDERR_FILENO);
+    }
+    execvp(args[0], args.data());
+    _exit(127);
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+// --loss: this launcher (and so every child) moves to a network namespace of
+// its own, with only a loopback, where iptables drops `probability` of every
+// UDP datagram into lo. The host's interfaces are never touched.
+void enter_lossy_namespace(double probability, const fs::path& log) {
+  if (unshare(CLONE_NEWNET) != 0)
+    throw std::runtime_error(std::string("--loss needs a network namespace of its own: unshare(CLONE_NEWNET): ") +
+                             std::strerror(errno) + " (run as root)");
+  if (run_tool({"ip", "link", "set", "lo", "up"}, log) != 0)
+    throw std::runtime_error("--loss: 'ip link set lo up' failed in the run's namespace; see " + log.string());
+  char p[32];
+  std::snprintf(p, sizeof p, "%.6f", probability);
+  if (run_tool({"iptables", "-A", "INPUT", "-i", "lo", "-p", "udp", "-m", "statistic", "--mode", "random",
+                "--probability", p, "-j", "DROP"}, log) != 0)
+    throw std::runtime_error("--loss: iptables could not add the statistic DROP rule (Debian package iptables); see " +
+                             log.string());
+}
+
+// Appends fields to the world's summary.json (a JSON object), skipping keys
+// it already has. False if the file is not there.
+bool add_summary_fields(const fs::path& path, const std::vector<std::pair<std::string, std::string>>& fields) {
+  std::string text = read_text(path);
+  const auto end = text.rfind('}');
+  if (end == std::string::npos) return false;
+  std::string added;
+  for (const auto& [key, value] : fields)
+    if (text.find("\"" + key + "\":") == std::string::npos) added += ",\n  \"" + key + "\": " + value;
+  std::size_t at = end;
+  while (at > 0 && std::isspace(static_cast<unsigned char>(text[at - 1]))) --at;
+  text.insert(at, added);
+  const fs::path tmp = path.string() + ".tmp";
+  {
+    std::ofstream out(tmp);
+    out << text;
+    if (!out) return false;
+  }
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  return !ec;
+}
+
+std::string json_ids(const std::vector<int>& ids) {
+  std::string s = "[";
+  for (std::size_t i = 0; i < ids.size(); ++i) s += (i ? ", " : "") + std::to_string(ids[i]);
+  return s + "]";
+}
+
+// The agents' state ages (realtime --stats files) merged; p95 or null.
+std::string merged_state_age_p95(const fs::path& logs, int agents) {
+  AgeHistogram ages;
+  for (int i = 0; i < agents; ++i) {
+    std::ifstream in(logs / ("agent-" + std::to_string(i) + ".stats"));
+    std::string word;
+    double ms = 0;
+    std::uint64_t count = 0;
+    for (std::string line; std::getline(in, line);) {
+      std::istringstream fields(line);
+      if (fields >> word >> ms >> count && word == "state_age_ms") ages.add(ms, count);
+    }
+  }
+  const auto p95 = ages.percentile(0.95);
+  return p95 ? io::JsonObject::format_number(*p95) : "null";
 }
 
 fs::path sibling(const char* name) {
@@ -168,7 +300,16 @@ int run_command(int argc, const char* const* argv, const char*) {
       .option("wave", "K", "start agents K at a time, each wave once the previous one has joined (0: all at once)", "20")
       .option("snapshot-every", "K", "write every agent's state every K steps", "50")
       .option("cells", "SIDE,MARGIN,SLACK[,REGION]",
-              "agents' range-limited discovery cells (m, m, m, cells per region topic), passed to flocktrack-agent");
+              "agents' range-limited discovery cells (m, m, m, cells per region topic), passed to flocktrack-agent")
+      .option("mode", "MODE", "lockstep (bit-identical to flocktrack sim) or realtime (agents on their own clocks, "
+                              "the world on the scaled wall clock, zero-order hold of each control)", "lockstep")
+      .option("time-scale", "S", "realtime: simulated seconds per wall second (0.1: ten times slower)", "1")
+      .option("control-hz", "H", "realtime: control rate in simulated Hz (1/dt must be a multiple of it)", "50")
+      .option("max-state-age", "MS", "realtime: agents use no neighbour state older than this (simulated ms)", "100")
+      .option("kill", "K@T", "SIGKILL K agents (the highest ids) at simulated time T seconds")
+      .option("pause", "K@T,D", "SIGSTOP K agents (the highest ids not killed) at simulated time T for D wall seconds")
+      .option("loss", "P", "drop P (0..1) of every UDP datagram, in a network namespace the launcher creates "
+                           "(needs root and iptables; the host's interfaces are not touched)");
 
   io::Scenario scenario;
   std::string law, out_dir, dds;
@@ -176,6 +317,9 @@ int run_command(int argc, const char* const* argv, const char*) {
   int agents = 0, domain = 0, stagger_ms = 10;
   std::vector<std::string> world_args;
   std::optional<transport::DomainLease> lease;  // held until every child has exited
+  std::string mode;
+  std::optional<Fault> kill_fault, pause_fault;
+  double loss = 0.0;
   try {
     if (!cl.parse(argc, argv)) return 0;
     scenario = io::load_scenario_file(cl.get("scenario"));
@@ -224,6 +368,21 @@ int run_command(int argc, const char* const* argv, const char*) {
       scenario.steps = static_cast<int>(*k);
     }
     io::check_run_size(agents, scenario.steps);
+    mode = cl.get("mode");
+    if (mode != "lockstep" && mode != "realtime")
+      throw io::UsageError("--mode must be lockstep or realtime, got '" + mode + "'");
+    if (mode == "realtime")
+      world_args.insert(world_args.end(), {"--mode", "realtime", "--time-scale", cl.get("time-scale"), "--control-hz",
+                                           cl.get("control-hz")});
+    const double end_s = scenario.steps * scenario.dt;
+    if (auto k = cl.get_optional("kill")) kill_fault = parse_fault("kill", *k, false, agents, end_s);
+    if (auto p = cl.get_optional("pause")) pause_fault = parse_fault("pause", *p, true, agents, end_s);
+    if (kill_fault && pause_fault && kill_fault->count + pause_fault->count >= agents)
+      throw io::UsageError("--kill and --pause together must leave one agent running");
+    if (auto p = cl.get_optional("loss")) {
+      loss = cl.get_double("loss");
+      if (!(loss >= 0.0 && loss < 1.0)) throw io::UsageError("--loss must be 0 <= P < 1, got " + *p);
+    }
     for (const char* exe : {"flocktrack-world", "flocktrack-agent"})
       if (!fs::exists(sibling(exe))) throw io::UsageError(std::string(exe) + " not found beside flocktrack");
   } catch (const std::exception& e) {
@@ -237,6 +396,16 @@ int run_command(int argc, const char* const* argv, const char*) {
   if (ec) {
     std::cerr << "flocktrack run: cannot create " << logs << ": " << ec.message() << "\n";
     return 2;
+  }
+  if (loss > 0.0) {
+    try {
+      enter_lossy_namespace(loss, logs / "netns.log");
+      std::cerr << "flocktrack run: in a network namespace of its own, dropping " << loss
+                << " of UDP datagrams on loopback\n";
+    } catch (const std::exception& e) {
+      std::cerr << "flocktrack run: " << e.what() << "\n";
+      return 1;
+    }
   }
   const auto& stop = io::install_stop_handler();
   // Whatever the vendors need besides participants (e.g. a discovery server),
@@ -313,6 +482,10 @@ int run_command(int argc, const char* const* argv, const char*) {
                                        std::to_string(domain), "--max-participants", std::to_string(agents + 10),
                                        "--join-timeout", cl.get("join-timeout")};
       if (auto cells = cl.get_optional("cells")) args.insert(args.end(), {"--cells", *cells});
+      if (mode == "realtime")
+        args.insert(args.end(), {"--mode", "realtime", "--time-scale", cl.get("time-scale"), "--control-hz",
+                                 cl.get("control-hz"), "--max-state-age", cl.get("max-state-age"), "--stats",
+                                 (logs / ("agent-" + std::to_string(i) + ".stats")).string()});
       children.push_back({spawn(args, logs / ("agent-" + std::to_string(i) + ".log"), -1), "agent-" + std::to_string(i)});
       if (stagger_ms > 0) std::this_thread::sleep_for(std::chrono::milliseconds(stagger_ms));
     }
@@ -342,6 +515,57 @@ int run_command(int argc, const char* const* argv, const char*) {
   write_pids();
   bool pids_complete = false;
 
+  // Faults: victims are the highest ids still running and not yet faulted.
+  std::vector<int> killed, paused;
+  std::vector<std::pair<pid_t, Clock::time_point>> to_resume;
+  auto victims = [&](int count) {
+    std::vector<std::pair<int, pid_t>> by_id;  // (id, pid)
+    for (const Child& c : children) {
+      const auto it = id_of_pid.find(c.pid);
+      if (c.exit_code >= 0 || it == id_of_pid.end()) continue;
+      if (std::find(killed.begin(), killed.end(), it->second) != killed.end() ||
+          std::find(paused.begin(), paused.end(), it->second) != paused.end())
+        continue;
+      by_id.emplace_back(it->second, c.pid);
+    }
+    std::sort(by_id.rbegin(), by_id.rend());
+    by_id.resize(std::min<std::size_t>(by_id.size(), static_cast<std::size_t>(count)));
+    return by_id;
+  };
+  auto apply_faults = [&](int step) {
+    const double t = step * scenario.dt;
+    if (kill_fault && !kill_fault->done && t >= kill_fault->at_s) {
+      kill_fault->done = true;
+      for (const auto& [id, pid] : victims(kill_fault->count)) {
+        kill(pid, SIGKILL);
+        killed.push_back(id);
+        std::cerr << "\nflocktrack run: killed agent id " << id << " (pid " << pid << ") at step " << step << "\n";
+      }
+    }
+    if (pause_fault && !pause_fault->done && t >= pause_fault->at_s) {
+      pause_fault->done = true;
+      const auto until = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                            std::chrono::duration<double>(pause_fault->duration_s));
+      for (const auto& [id, pid] : victims(pause_fault->count)) {
+        kill(pid, SIGSTOP);
+        paused.push_back(id);
+        to_resume.emplace_back(pid, until);
+        std::cerr << "\nflocktrack run: paused agent id " << id << " (pid " << pid << ") at step " << step << " for "
+                  << pause_fault->duration_s << " s\n";
+      }
+    }
+  };
+  auto resume_due = [&] {
+    for (auto it = to_resume.begin(); it != to_resume.end();) {
+      if (Clock::now() < it->second) {
+        ++it;
+        continue;
+      }
+      kill(it->first, SIGCONT);
+      it = to_resume.erase(it);
+    }
+  };
+
   // Follow the world's progress lines until it exits.
   Progress progress(scenario.steps);
   int last_step = 0;
@@ -361,7 +585,9 @@ int run_command(int argc, const char* const* argv, const char*) {
     read_world_lines(200, [&](int step) {
       last_step = step;
       progress.update(step, "agents alive " + std::to_string(alive));
+      apply_faults(step);
     });
+    resume_due();
     if (!pids_complete && joined == agents) {
       write_pids();
       pids_complete = true;
@@ -370,6 +596,8 @@ int run_command(int argc, const char* const* argv, const char*) {
   }
   progress.finish();
   close(world_out[0]);
+  for (const auto& [pid, when] : to_resume) kill(pid, SIGCONT);  // none stays stopped past the run
+  to_resume.clear();
   // Agents leave on the world's last status; give them a moment, then make sure.
   const auto until = Clock::now() + std::chrono::seconds(5);
   while (running(children) > 0 && Clock::now() < until) {
@@ -390,6 +618,18 @@ int run_command(int argc, const char* const* argv, const char*) {
             << "," << c.usage.ru_stime.tv_sec + c.usage.ru_stime.tv_usec * 1e-6 << "," << c.usage.ru_maxrss << ","
             << c.max_pss_kib << "," << c.max_private_kib << "\n";
   }
+  if (loss > 0.0) run_tool({"iptables", "-n", "-v", "-x", "-L", "INPUT"}, logs / "iptables.txt");
+  // The run's mode and faults, for every run (the world knows neither the
+  // launcher's faults nor the agents' state ages).
+  add_summary_fields(fs::path(out_dir) / "summary.json",
+                     {{"mode", "\"" + mode + "\""},
+                      {"state_age_ms_p95", mode == "realtime" ? merged_state_age_p95(logs, agents) : "null"},
+                      {"loss", io::JsonObject::format_number(loss)},
+                      {"delay_ms", "0"},
+                      {"jitter_ms", "0"},
+                      {"killed", json_ids(killed)},
+                      {"paused", json_ids(paused)},
+                      {"joined", "[]"}});
   const int world_code = children[0].exit_code;
   int failed_agents = 0;
   for (std::size_t i = 1; i < children.size(); ++i) failed_agents += children[i].exit_code != 0;

@@ -10,6 +10,7 @@
 #include "flocktrack/io/stop_signal.hpp"
 #include "flocktrack/transport/backend.hpp"
 #include "flocktrack/transport/domain_ports.hpp"
+#include "flocktrack/world/realtime_world.hpp"
 #include "flocktrack/world/world_node.hpp"
 
 int main(int argc, char** argv) {
@@ -33,10 +34,16 @@ int main(int argc, char** argv) {
               "drop a remote agent (another host or container) whose control is this late; local agents are "
               "dropped only when their process is gone", "10")
       .option("snapshot-every", "K", "write every agent's state every K steps", "50")
+      .option("mode", "MODE", "lockstep (bit-identical to flocktrack sim), or realtime: integrate on the scaled "
+                              "wall clock, holding each agent's newest control", "lockstep")
+      .option("control-hz", "H", "realtime: bodies (and so controls) per simulated second; 1/dt must be a multiple", "50")
+      .option("time-scale", "S", "realtime: simulated seconds per wall second (0.1: ten times slower)", "1")
       .flag("progress", "print 'progress <step> <steps> <alive>' lines on stdout")
       .option("log-level", "LEVEL", "trace, debug, info, warn, error", "info");
   std::unique_ptr<io::Scenario> scenario;
   world::WorldOptions options;
+  world::RealtimeWorldOptions realtime;
+  bool realtime_mode = false;
   std::unique_ptr<transport::Participant> participant;
   try {
     if (!cl.parse(argc - 1, argv + 1)) return 0;
@@ -65,6 +72,21 @@ int main(int argc, char** argv) {
     options.agent_timeout = std::chrono::milliseconds(static_cast<long long>(agent_timeout * 1000));
     options.snapshot_every = static_cast<int>(cl.get_int("snapshot-every", 0, 1000000000));
     options.progress_lines = cl.flag_set("progress");
+    const std::string mode = cl.get("mode");
+    if (mode != "lockstep" && mode != "realtime")
+      throw io::UsageError("--mode must be lockstep or realtime, got '" + mode + "'");
+    realtime_mode = mode == "realtime";
+    realtime.control_hz = cl.get_double("control-hz");
+    realtime.time_scale = cl.get_double("time-scale");
+    if (!(realtime.time_scale > 0.0 && realtime.time_scale <= 1000.0))
+      throw io::UsageError("--time-scale must be > 0 and <= 1000, got " + cl.get("time-scale"));
+    if (realtime_mode) {
+      try {
+        world::body_every_steps(realtime.control_hz, scenario->dt);
+      } catch (const std::invalid_argument& e) {
+        throw io::UsageError(e.what());
+      }
+    }
     const auto range = transport::domain_ports::valid_domain_range();
     const int domain = static_cast<int>(cl.get_int("domain", range.first, range.last));
     const int max_participants =
@@ -83,6 +105,7 @@ int main(int argc, char** argv) {
   std::signal(SIGPIPE, SIG_IGN);
   const auto& stop = io::install_stop_handler();
   try {
+    if (realtime_mode) return world::run_realtime_world(*participant, *scenario, options, realtime, stop);
     world::WorldNode node(*participant, *scenario, options);
     return node.run(stop);
   } catch (const std::exception& e) {
