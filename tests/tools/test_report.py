@@ -14,6 +14,7 @@ import struct
 import subprocess
 import sys
 import tempfile
+import importlib.util
 import unittest
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -59,7 +60,8 @@ def agent_at(i, step, law):
 
 
 def write_run(folder, law, gap_time, dims=2, scenario="synthetic"):
-    """A run folder like `flocktrack sim` writes; in 3-D every z is 0.5 (com_z, target_z, qz)."""
+    """A run folder like `flocktrack sim` writes; in 3-D every z is 0.5 (com_z, target_z, qz,
+    the obstacles' centres)."""
     os.makedirs(folder)
     z = ",0.5" if dims == 3 else ""
     with open(os.path.join(folder, "metrics.csv"), "w") as fh:
@@ -86,7 +88,8 @@ def write_run(folder, law, gap_time, dims=2, scenario="synthetic"):
                          + (",0" if dims == 3 else "") + "\n")
     summary = {
         "scenario": scenario, "law": law, "agents": AGENTS, "seed": 7, "dimensions": dims,
-        "dt": DT, "steps": STEPS, "interaction_range": 2.0, "obstacles": OBSTACLES,
+        "dt": DT, "steps": STEPS, "interaction_range": 2.0,
+        "obstacles": OBSTACLES if dims == 2 else [dict(o, centre=o["centre"] + [0.5]) for o in OBSTACLES],
         "gap_time": gap_time, "err_mean_last30": 0.5, "err_max_last30": 0.9, "err_final": 0.4,
         "min_pair_dist": 0.75, "min_pair_dist_after_1s": 0.75, "components_final": 1,
         "largest_component_final": AGENTS, "gap_count": 3 if gap_time is not None else None,
@@ -107,6 +110,14 @@ def write_load(path):
                     wire = "" if dds == "cyclonedds" else f"{200.0 * n:g}"
                     fh.write(f"{n},{law},{dds},100,{n - 1},{n},{min(6, n - 1)},{100.0 * n:g},"
                              f"{wire},{n * n},1.5\n")
+
+
+def report_module():
+    """The report script imported as a module, to look inside its figures."""
+    spec = importlib.util.spec_from_file_location("flocktrack_report", SCRIPT)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
 
 
 def run_report(*args):
@@ -173,6 +184,20 @@ class ReportSynthetic(unittest.TestCase):
         self.assertEqual(png_size(os.path.join(out, "error_sine3d.png")), ERROR_PNG)
         self.assertEqual(png_size(os.path.join(out, "snapshots_sine3d.png")), snapshots_png(1))
         self.assertFalse(os.path.exists(os.path.join(out, "load.png")))
+
+    def test_three_d_snapshots_are_drawn_on_3d_axes(self):
+        report = report_module()
+        run3 = os.path.join(self.tmp.name, "run3d_axes")
+        write_run(run3, "multi", gap_time=None, dims=3, scenario="sine3d")
+        fig = report.snapshot_figure("sine3d", [report.load_run(run3)])
+        self.assertEqual([ax.name for ax in fig.axes], ["3d"] * 4)
+        for ax in fig.axes:  # each a cube around the flock, which is at z = 0.5
+            lo, hi = ax.get_zlim()
+            self.assertLess(lo, 0.5)
+            self.assertGreater(hi, 0.5)
+            self.assertAlmostEqual(hi - lo, ax.get_xlim()[1] - ax.get_xlim()[0])
+        fig2 = report.snapshot_figure("synthetic", [report.load_run(self.runs[1])])
+        self.assertEqual([ax.name for ax in fig2.axes], ["rectilinear"] * 4)
 
     def test_missing_load_column(self):
         path = os.path.join(self.tmp.name, "bad_load.csv")

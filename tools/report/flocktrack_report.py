@@ -5,7 +5,8 @@ Reads run folders written by `flocktrack sim` or the distributed world
 (metrics.csv, summary.json, snapshots.csv) and writes into OUTDIR:
 
   error_<scenario>.png      CoM-to-target error vs time, one curve per run (Fig. 3)
-  snapshots_<scenario>.png  one row per run: start / connected / at the obstacles / end (Fig. 4)
+  snapshots_<scenario>.png  one row per run: start / connected / at the obstacles / end (Fig. 4);
+                            3-D runs get matplotlib 3-D axes, each panel a cube around the flock
   load.png                  received NeighborState samples and bytes per agent per step vs n
                             (only with --load)
   report.md                 the list of figures and a table of each run's summary
@@ -58,6 +59,7 @@ import numpy as np  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.collections import LineCollection  # noqa: E402
 from matplotlib.patches import Circle  # noqa: E402
+from mpl_toolkits.mplot3d.art3d import Line3DCollection  # noqa: E402  (registers the "3d" projection)
 from matplotlib.ticker import FuncFormatter  # noqa: E402
 
 # ---------------------------------------------------------------------------
@@ -328,8 +330,11 @@ def pick_snapshot_indices(run):
     last = len(steps) - 1
     connected, _ = pick_connected(times, run["metrics"])
     gap_time = run["summary"].get("gap_time")
+    clearance = run["metrics"]["min_obstacle_clearance"]
     if gap_time is not None and math.isfinite(float(gap_time)):
         obstacle = nearest_index(times, float(gap_time))
+    elif np.isfinite(clearance).any():  # no gap (3-D): when the flock comes closest to an obstacle
+        obstacle = nearest_index(times, run["metrics"]["t"][np.nanargmin(clearance)])
     else:
         obstacle = last // 2
     return steps, times, [0, connected, obstacle, last]
@@ -340,12 +345,13 @@ def agents_at(snapshots, step, dims):
     return np.column_stack([snapshots[c][sel] for c in axis_names("q", dims)])
 
 
-def neighbour_segments(q, r):
-    """Segments (x-y projection) between agent pairs with distance <= r."""
+def neighbour_segments(q, r, dims=2):
+    """Segments between agent pairs with distance <= r (in 2-D, or the x-y projection
+    of 3-D positions when dims is 2; whole 3-D segments when dims is 3)."""
     diff = q[:, None, :] - q[None, :, :]
     dist = np.sqrt((diff ** 2).sum(axis=2))
     i, j = np.nonzero(np.triu(dist <= r, k=1))
-    return np.stack([q[i, :2], q[j, :2]], axis=1)
+    return np.stack([q[i, :dims], q[j, :dims]], axis=1)
 
 
 def obstacle_list(summary):
@@ -356,6 +362,21 @@ def obstacle_list(summary):
         except (KeyError, IndexError, TypeError, ValueError):
             raise InputError(f"summary.json: bad obstacle entry {ob!r} "
                              "(want {\"centre\": [x, y], \"radius\": r})")
+    return out
+
+
+def sphere_list(summary):
+    """Obstacles of a 3-D run as (centre [x, y, z], radius)."""
+    out = []
+    for ob in summary.get("obstacles") or []:
+        try:
+            centre, radius = [float(c) for c in ob["centre"]], float(ob["radius"])
+        except (KeyError, IndexError, TypeError, ValueError):
+            centre = None
+        if centre is None or len(centre) != 3:
+            raise InputError(f"summary.json: bad obstacle entry {ob!r} in a 3-D run "
+                             "(want {\"centre\": [x, y, z], \"radius\": r})")
+        out.append((np.array(centre), radius))
     return out
 
 
@@ -397,22 +418,96 @@ def draw_panel(ax, run, step, t, extent):
     ax.set_ylabel("y [m]", fontsize=8)
 
 
-def plot_snapshots(scenario, runs, out_path):
+# 3-D panels. The scenario's whole extent (hundreds of metres in x and y, 90 in
+# z) would flatten the flock to a smear, so each 3-D panel is a cube around
+# the flock at that instant, with equal scales on the three axes; obstacles,
+# target path, target and CoM are drawn where they fall inside it.
+
+SPHERE_MESH = 24  # points per great circle of a drawn sphere
+
+
+def flock_cube(q, r):
+    """(lo, hi) corners of a cube around the agents q, at least 2r wide, padded 5 %."""
+    lo, hi = q.min(axis=0), q.max(axis=0)
+    centre = 0.5 * (lo + hi)
+    half = 0.5 * max(float((hi - lo).max()), 2.0 * r) * 1.05
+    return centre - half, centre + half
+
+
+def inside(points, lo, hi):
+    return np.all((points >= lo) & (points <= hi), axis=-1)
+
+
+def masked_to_cube(points, lo, hi):
+    """Points outside the cube set to NaN, so lines and surfaces stop at its faces."""
+    out = np.array(points, dtype=float, copy=True)
+    out[~inside(out, lo, hi)] = np.nan
+    return out
+
+
+def draw_panel_3d(ax, run, step, t):
+    summary, metrics = run["summary"], run["metrics"]
+    r = float(summary["interaction_range"])
+    q = agents_at(run["snapshots"], step, 3)
+    lo, hi = flock_cube(q, r)
+    u, v = np.meshgrid(np.linspace(0, 2 * np.pi, SPHERE_MESH), np.linspace(0, np.pi, SPHERE_MESH // 2))
+    unit = np.stack([np.cos(u) * np.sin(v), np.sin(u) * np.sin(v), np.cos(v)], axis=-1)
+    for centre, radius in sphere_list(summary):
+        surface = masked_to_cube(centre + radius * unit, lo, hi)
+        if np.isfinite(surface).any():
+            ax.plot_wireframe(surface[..., 0], surface[..., 1], surface[..., 2],
+                              color="0.55", linewidth=0.4, alpha=0.8)
+    path = masked_to_cube(np.column_stack([metrics["target_x"], metrics["target_y"], metrics["target_z"]]), lo, hi)
+    ax.plot(path[:, 0], path[:, 1], path[:, 2], ls="--", lw=0.8, color="0.3")
+    segs = neighbour_segments(q, r, dims=3)
+    if len(segs):
+        ax.add_collection3d(Line3DCollection(segs, colors="tab:blue", linewidths=0.4, alpha=0.6))
+    ax.scatter(q[:, 0], q[:, 1], q[:, 2], s=4, color="k", depthshade=False)
+    k = nearest_index(metrics["t"], t)
+    for (x, y, z), style in (((metrics["target_x"][k], metrics["target_y"][k], metrics["target_z"][k]),
+                              dict(marker="*", ms=11, color="tab:red", mec="k", mew=0.5)),
+                             ((metrics["com_x"][k], metrics["com_y"][k], metrics["com_z"][k]),
+                              dict(marker="+", ms=9, mew=1.5, color="tab:orange"))):
+        if inside(np.array([x, y, z]), lo, hi):
+            ax.plot([x], [y], [z], ls="none", **style)
+    ax.set_xlim(lo[0], hi[0])
+    ax.set_ylim(lo[1], hi[1])
+    ax.set_zlim(lo[2], hi[2])
+    ax.set_box_aspect((1, 1, 1))
+    ax.tick_params(labelsize=6, pad=0)
+    for set_label, name in ((ax.set_xlabel, "x"), (ax.set_ylabel, "y"), (ax.set_zlabel, "z")):
+        set_label(f"{name} [m]", fontsize=7, labelpad=-4)
+
+
+def snapshot_figure(scenario, runs):
+    """The snapshot figure (one row per run); 3-D runs' panels are 3-D axes."""
     rows = len(runs)
     height = SNAP_PANEL_IN * rows + SNAP_TITLE_IN
-    fig, axes = plt.subplots(rows, SNAP_COLUMNS, figsize=(SNAP_PANEL_IN * SNAP_COLUMNS, height),
-                             dpi=DPI, squeeze=False)
+    fig = plt.figure(figsize=(SNAP_PANEL_IN * SNAP_COLUMNS, height), dpi=DPI)
     extent = scenario_extent(runs)
     for row, (run, label) in enumerate(zip(runs, run_labels(runs))):
         steps, times, picks = pick_snapshot_indices(run)
         for col, idx in enumerate(picks):
-            ax = axes[row][col]
-            draw_panel(ax, run, steps[idx], times[idx], extent)
+            three_d = run["dims"] == 3
+            ax = fig.add_subplot(rows, SNAP_COLUMNS, row * SNAP_COLUMNS + col + 1,
+                                 projection="3d" if three_d else None)
+            if three_d:
+                draw_panel_3d(ax, run, steps[idx], times[idx])
+            else:
+                draw_panel(ax, run, steps[idx], times[idx], extent)
             ax.set_title(f"{label}: {SNAP_COLUMN_TITLES[col]}, t = {times[idx]:.2f} s", fontsize=9)
-    proj = " (x-y projection)" if any(r["dims"] == 3 for r in runs) else ""
-    fig.suptitle(f"Snapshots, scenario {scenario}{proj}: agents (dots), alpha-links, obstacles, "
-                 "target path (dashed), target (star), CoM (+)", fontsize=11)
+    if any(r["dims"] == 3 for r in runs):
+        what = ("3-D, each panel a cube around the flock: agents (dots), alpha-links, obstacle spheres, "
+                "target path (dashed), target (star) and CoM (+) where inside")
+    else:
+        what = "agents (dots), alpha-links, obstacles, target path (dashed), target (star), CoM (+)"
+    fig.suptitle(f"Snapshots, scenario {scenario}: {what}", fontsize=11)
     fig.tight_layout(rect=(0, 0, 1, 1 - SNAP_TITLE_IN / height))
+    return fig
+
+
+def plot_snapshots(scenario, runs, out_path):
+    fig = snapshot_figure(scenario, runs)
     fig.savefig(out_path, dpi=DPI)
     plt.close(fig)
 
