@@ -23,6 +23,11 @@ foreach(b IN LISTS FLOCKTRACK_BACKENDS)
     flocktrack_process_test(process.lockstep_equal.${b}.${law} lockstep_equal.sh process 1500
       ${law} ${domain} 30 300 ${b} ${b})
   endforeach()
+  # Law consensus on the domains 35.. (its own range, issue 15).
+  list(FIND FLOCKTRACK_BACKENDS ${b} backend_index)
+  math(EXPR consensus_domain "35 + ${backend_index}")
+  flocktrack_process_test(process.lockstep_equal.${b}.consensus lockstep_equal.sh process 1500
+    consensus ${consensus_domain} 30 300 ${b} ${b})
   math(EXPR domain "${domain} + 1")
   flocktrack_process_test(process.loopback_only.${b} loopback_only.sh process 600 ${domain} ${b})
   math(EXPR domain "${domain} + 1")
