@@ -169,6 +169,7 @@ class Session {
     if (law_ == Law::Consensus) share_consensus();
     exchange_->publish(state_);
     published_ = true;
+    state_burst_ = {};  // the burst re-sent the last step's state; this one was just sent to every match
     restart_repeats();
   }
 
@@ -351,19 +352,32 @@ class Session {
 
   // Until the next body arrives, step k is open: our neighbours may still
   // need our state, and the world our control. A reader that matched after
-  // we wrote gets them at once; a lost sample at the next repeat.
+  // we wrote gets it in a short burst; a lost sample at the next repeat.
   void repeat_if_due() {
     if (!published_) return;
     const auto now = Clock::now();
-    const std::uint64_t matches = exchange_->reader_matches() + control_writer_->reader_matches();
-    if (matches != matches_seen_) {
-      matches_seen_ = matches;
-      repeat_ = Backoff::after_late_match(now, options_.repeat_cap);
+    if (const std::uint64_t m = exchange_->reader_matches(); m != state_matches_seen_) {
+      state_matches_seen_ = m;
+      state_burst_.start(now);
     }
-    if (!repeat_.due(now)) return;
-    exchange_->publish(state_);
-    if (control_sent_) control_writer_->write(control_);
-    repeat_.sent(now);
+    if (const std::uint64_t m = control_writer_->reader_matches(); m != control_matches_seen_) {
+      control_matches_seen_ = m;
+      control_burst_.start(now);
+    }
+    const bool repeat = repeat_.due(now);
+    if (repeat) repeat_.sent(now);
+    if (repeat || state_burst_.due(now)) {
+      exchange_->publish(state_);
+      if (state_burst_.due(now)) state_burst_.sent(now);
+    }
+    if (control_sent_ && (repeat || control_burst_.due(now))) {
+      control_writer_->write(control_);
+      if (control_burst_.due(now)) control_burst_.sent(now);
+    }
+  }
+
+  Clock::time_point next_repeat() const {
+    return std::min({repeat_.next_due(), state_burst_.next_due(), control_sent_ ? control_burst_.next_due() : Clock::time_point::max()});
   }
 
   // ---- waiting ------------------------------------------------------------------
@@ -387,7 +401,7 @@ class Session {
         return fail("no sign of the world for " + std::to_string(options_.world_timeout.count()) +
                     " ms while waiting for " + what + ": it is gone");
       auto wake = std::min(deadline, now + milliseconds(100));
-      if (published_) wake = std::min(wake, repeat_.next_due());
+      if (published_) wake = std::min(wake, next_repeat());
       p_.wait_for_data(std::max(milliseconds(1), std::chrono::ceil<milliseconds>(wake - now)));
     }
   }
@@ -426,7 +440,7 @@ class Session {
   Control control_;
   bool control_sent_ = false;
   bool published_ = false;  // a state was published: repeats may be due
-  std::uint64_t matches_seen_ = 0;
+  std::uint64_t state_matches_seen_ = 0, control_matches_seen_ = 0;
   std::vector<AgentState> neighbours_, everyone_states_;
   // law consensus: this agent's share, estimate x_i and the state it was made at
   ConsensusShare share_;
@@ -441,6 +455,7 @@ class Session {
   Clock::time_point body_at_{};
   HealthyStepTime step_time_;
   Backoff repeat_;
+  LateMatchResend state_burst_, control_burst_;
   std::string failure_;
 
   std::vector<RunStatus> statuses_;

@@ -35,18 +35,22 @@ TEST(Backoff, FirstRepeatIsTwiceTheStepTimeWithinFloorAndCap) {
   EXPECT_EQ(Backoff::first_repeat(milliseconds(5000), floor, cap), cap);
 }
 
-TEST(Backoff, AfterALateMatchDueNowThenAtTwoFourEightMs) {
+TEST(LateMatchResend, NowThenFourAndEightMsLaterThenNoMore) {
   const auto t0 = Backoff::Clock::time_point{} + std::chrono::hours(1);
-  Backoff b = Backoff::after_late_match(t0, milliseconds(500));
-  EXPECT_TRUE(b.due(t0));
-  std::vector<long> gaps;
-  auto t = t0;
-  for (int i = 0; i < 3; ++i) {
-    b.sent(t);
-    gaps.push_back(std::chrono::duration_cast<std::chrono::microseconds>(b.next_due() - t).count());
-    t = b.next_due();
-  }
-  EXPECT_EQ(gaps, (std::vector<long>{4000, 8000, 16000}));
+  LateMatchResend r;
+  EXPECT_FALSE(r.due(t0));  // nothing to re-send before a late match
+  EXPECT_EQ(r.next_due(), Backoff::Clock::time_point::max());
+  r.start(t0);
+  std::vector<long> sent_at;
+  for (auto t = t0; t < t0 + std::chrono::seconds(1); t += milliseconds(1))
+    if (r.due(t)) {
+      sent_at.push_back(std::chrono::duration_cast<milliseconds>(t - t0).count());
+      r.sent(t);
+    }
+  EXPECT_EQ(sent_at, (std::vector<long>{0, 4, 12}));
+  EXPECT_EQ(r.next_due(), Backoff::Clock::time_point::max());
+  r.start(t0 + std::chrono::seconds(2));  // another late match starts a new burst
+  EXPECT_TRUE(r.due(t0 + std::chrono::seconds(2)));
 }
 
 TEST(HealthyStepTime, IsTheShortestOfTheLast32Steps) {

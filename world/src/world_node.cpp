@@ -49,6 +49,7 @@ struct StepState {
   std::vector<int> expected;       // neighbours each agent waits for (revised on drops)
   std::vector<std::optional<Control>> control;
   std::vector<Backoff> resend;
+  std::vector<LateMatchResend> late_resend;
   std::vector<std::optional<Clock::time_point>> rejected_since;
   std::vector<std::string> drop_reason;  // non-empty: dropped during this step
   int answered = 0, dropped = 0;
@@ -183,6 +184,7 @@ class WorldSession {
     s.drop_reason.resize(n);
     const auto first = Backoff::first_repeat(step_time_.get(), options_.repeat_first, options_.repeat_cap);
     s.resend.assign(n, Backoff(first, options_.repeat_cap));
+    s.late_resend.assign(n, LateMatchResend{});
     for (std::size_t i = 0; i < n; ++i) {
       send_body(s, static_cast<int>(i), target, k);
       s.resend[i].restart(Clock::now());
@@ -290,13 +292,15 @@ class WorldSession {
         const std::uint64_t matches = slot.body_writer->reader_matches();
         const bool late_match = matches != slot.matches_seen;
         slot.matches_seen = matches;
-        if (late_match) s.resend[i] = Backoff::after_late_match(now, options_.repeat_cap);
-        if (revised || s.resend[i].due(now)) {
+        if (late_match) s.late_resend[i].start(now);
+        const bool repeat = s.resend[i].due(now), burst = s.late_resend[i].due(now);
+        if (revised || repeat || burst) {
           ++body_resends_;
           send_body(s, static_cast<int>(i), target, k);
-          if (!revised) s.resend[i].sent(now);
+          if (repeat) s.resend[i].sent(now);
+          if (burst) s.late_resend[i].sent(now);
         }
-        wake = std::min(wake, s.resend[i].next_due());
+        wake = std::min({wake, s.resend[i].next_due(), s.late_resend[i].next_due()});
       }
       if (s.answered + s.dropped < static_cast<int>(s.agents.size()))
         p_.wait_for_data(std::max(milliseconds(1), std::chrono::ceil<milliseconds>(wake - Clock::now())));

@@ -33,16 +33,6 @@ class Backoff {
     interval_ = first_;
     due_ = now + interval_;
   }
-  // After a reader matched the writer late: due now, then again 4, 8, 16 ms…
-  // apart, up to `cap`. The writer side of a match completes before the
-  // reader side, which drops what arrives first, so one re-send is not enough.
-  static Backoff after_late_match(Clock::time_point now, Duration cap) {
-    constexpr Duration kFirst{2000};
-    Backoff b(kFirst, cap);
-    b.restart(now - kFirst);
-    return b;
-  }
-
   bool due(Clock::time_point now) const { return now >= due_; }
   // A repeat was sent at `now`: the next one waits twice as long (up to cap).
   void sent(Clock::time_point now) {
@@ -54,6 +44,40 @@ class Backoff {
  private:
   Duration first_, cap_;
   Duration interval_{0};
+  Clock::time_point due_{};
+};
+
+// After a reader matched a writer late, its open step's sample is re-sent
+// now and twice more, 4 and 8 ms apart, and then no more: the writer side of
+// a match completes before the reader side, which drops what arrives first,
+// so one re-send is not enough; but most late matches are readers whose
+// range only touched the writer's cell and that do not need the sample, so
+// an unbounded burst (it used to double on to the cap while the step stayed
+// open) was ~40 % of all samples sent at 120 agents. A reader that needed it
+// and matched later still gets it from the step's ordinary repeats.
+class LateMatchResend {
+ public:
+  using Clock = Backoff::Clock;
+  static constexpr int kSends = 3;
+  static constexpr std::chrono::milliseconds kFirstGap{4};
+
+  void start(Clock::time_point now) {
+    left_ = kSends;
+    gap_ = kFirstGap;
+    due_ = now;
+  }
+  bool due(Clock::time_point now) const { return left_ > 0 && now >= due_; }
+  void sent(Clock::time_point now) {
+    --left_;
+    due_ = now + gap_;
+    gap_ *= 2;
+  }
+  // Clock::time_point::max() once the burst is over.
+  Clock::time_point next_due() const { return left_ > 0 ? due_ : Clock::time_point::max(); }
+
+ private:
+  int left_ = 0;
+  Clock::duration gap_{kFirstGap};
   Clock::time_point due_{};
 };
 
