@@ -12,6 +12,7 @@
 #include "flocktrack/agent/neighbour_inbox.hpp"
 #include "flocktrack/agent/state_exchange.hpp"
 #include "flocktrack/common/age_histogram.hpp"
+#include "flocktrack/common/com_consensus.hpp"
 #include "flocktrack/common/control_law.hpp"
 #include "flocktrack/common/flocking.hpp"
 #include "flocktrack/io/scenario.hpp"
@@ -157,7 +158,17 @@ class RealtimeSession {
     body_at_ = now;
     self_ = {id_, to_vec(body_.q), to_vec(body_.p)};
     exchange_->follow(self_.q - to_vec(body_.target_q));  // cells in the target's frame, as in lock-step
-    exchange_->publish({id_, body_.step, body_.q, body_.p});
+    NeighborState state{id_, body_.step, body_.q, body_.p};
+    if (law_ == Law::Consensus) {
+      // z_i and d_i as in lock-step, but d_i is the count of states we used
+      // last time: in real time no one tells an agent its true |N_i|.
+      share_.z = have_estimate_ ? consensus_prediction(self_, estimated_at_, estimate_) : consensus_start(self_);
+      share_.degree = static_cast<std::int32_t>(neighbours_.size());
+      state.estimate_q = to_vec3(share_.z.q);
+      state.estimate_p = to_vec3(share_.z.p);
+      state.degree = share_.degree;
+    }
+    exchange_->publish(state);
     control_due_ = now + half_period_;
   }
 
@@ -187,7 +198,18 @@ class RealtimeSession {
                 [](const AgentState& a, const AgentState& b) { return a.id < b.id; });
       com = flock_centre_of_mass(everyone_states_);
     }
-    const ControlInput in{self_, neighbours_, model_.obstacles, target, everyone_ ? &com : nullptr};
+    ControlInput in{self_, neighbours_, model_.obstacles, target, everyone_ ? &com : nullptr};
+    if (law_ == Law::Consensus) {
+      heard_.clear();
+      for (const AgentState& nb : neighbours_) {
+        const NeighborState& s = fresh_->newest().at(nb.id);
+        heard_.push_back({{to_vec(s.estimate_q), to_vec(s.estimate_p)}, s.degree});
+      }
+      estimate_ = consensus_refine(share_, heard_);
+      estimated_at_ = self_;
+      have_estimate_ = true;
+      in.com_estimate = &estimate_;
+    }
     const Vec u = control(law_, in, model_.params, model_.gains);
 
     const auto now_load = p_.counters().snapshot();
@@ -321,6 +343,12 @@ class RealtimeSession {
   std::uint32_t rx_states_ = 0, rejected_ = 0;
   std::uint64_t controls_sent_ = 0, controls_skipped_ = 0;
   AgeHistogram state_age_;
+  // law consensus (com_consensus.hpp)
+  ConsensusShare share_;
+  std::vector<ConsensusShare> heard_;
+  CentreOfMass estimate_;
+  AgentState estimated_at_;
+  bool have_estimate_ = false;
   transport::CountersSnapshot last_load_;
 };
 

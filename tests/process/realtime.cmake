@@ -1,0 +1,21 @@
+# Real-time mode (issue 13): real processes on their own clocks, the world on
+# its scaled wall clock; the launcher's faults. Domains 20..29, no other test
+# uses them. include()d at the end of tests/process/CMakeLists.txt.
+foreach(b IN LISTS FLOCKTRACK_BACKENDS)
+  if(b STREQUAL "fastdds")
+    set(i 0)
+  elseif(b STREQUAL "cyclonedds")
+    set(i 1)
+  else()
+    continue()
+  endif()
+  math(EXPR clean "20 + ${i}")
+  math(EXPR lossy "22 + ${i}")
+  math(EXPR killed "24 + ${i}")
+  # 30 agents x 300 steps, no fault: final positions and error within 25 % of lock-step's.
+  flocktrack_process_test(process.realtime.clean.${b} realtime.sh process 600 ${clean} ${b} 30 300 0 0.25)
+  # 10 % of every UDP datagram dropped in the launcher's own network namespace (needs root and iptables).
+  flocktrack_process_test(process.realtime.loss.${b} realtime.sh process 600 ${lossy} ${b} 30 300 0.1 0.25)
+  # 3 of 30 agents SIGKILLed at t = 0.3 s.
+  flocktrack_process_test(process.realtime.killed.${b} realtime_killed.sh process 600 ${killed} ${b} 30 300 0.3)
+endforeach()
