@@ -1,5 +1,6 @@
 # Benchmarks: executables and scripts that print figures; never timed tests.
 add_subdirectory(engine)
+add_subdirectory(consensus)
 # Discovery probes, one per vendor (fork/exec N participants with the
 # runtime's endpoint set; see docs/discovery-*.md).
 if("fastdds" IN_LIST FLOCKTRACK_BACKENDS)
