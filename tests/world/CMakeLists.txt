@@ -8,6 +8,7 @@ add_executable(world_unit_tests
   fuzz_readers_test.cpp
   control_check_test.cpp
   agent_liveness_test.cpp
+  realtime_world_test.cpp
 )
 target_include_directories(world_unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../io)
 target_link_libraries(world_unit_tests PRIVATE flocktrack::world flocktrack::io flocktrack::proto GTest::gtest_main
