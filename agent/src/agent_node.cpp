@@ -249,11 +249,15 @@ class Session {
   }
 
   // x_i(k) from the α-neighbours' shares, in ascending id order as neighbours_.
+  // A share not finite or with an impossible degree (a neighbour is within r
+  // of it) is left out: the control is then not the world's, and inexact.
   const CentreOfMass& refine_consensus() {
     heard_.clear();
     for (const AgentState& nb : neighbours_) {
       const NeighborState& s = inbox_->current().at(nb.id);
-      heard_.push_back({{to_vec(s.estimate_q), to_vec(s.estimate_p)}, s.degree});
+      const ConsensusShare share{{to_vec(s.estimate_q), to_vec(s.estimate_p)}, s.degree};
+      if (!share.z.q.allFinite() || !share.z.p.allFinite() || share.degree < 1) continue;
+      heard_.push_back(share);
     }
     estimate_ = consensus_refine(share_, heard_);
     estimated_at_ = self_;
