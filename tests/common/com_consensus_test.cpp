@@ -176,6 +176,47 @@ TEST(ComConsensus, ControlOfOneAgentIsComputeControlsBits) {
   EXPECT_THROW(control(Law::Consensus, bare, model.params, model.gains), std::invalid_argument);
 }
 
+TEST(ComConsensus, InFreeSpaceTheCoMMovesExactlyAsWithSingleCom) {
+  // Σ_i x_i = Σ_i r_i makes the tracking terms sum to Single-CoM's, and the
+  // α-terms cancel in pairs: the CoM follows Theorem 1's recursion under
+  // either law, though each agent's control differs.
+  FlockModel single;
+  single.law = Law::SingleCom;
+  single.params = FlockParams::make(0.1, 5, 5, 7.5, 9, 0.2, 0.9, 10.8);
+  single.gains.c2_alpha = 2 * std::sqrt(30.0), single.gains.c2_mt = 2 * std::sqrt(1.1);
+  single.gains.c2_sc = 2 * std::sqrt(10.0);
+  FlockModel consensus = single;
+  consensus.law = Law::Consensus;
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> box(0.0, 40.0);
+  std::vector<AgentState> a, b;
+  for (int i = 0; i < 30; ++i) a.push_back({i, Vec(box(rng), box(rng), 0), Vec::Zero()});
+  b = a;
+  NeighbourGrid grid;
+  NeighbourLists na, nb;
+  FlockConsensus estimator;
+  std::vector<Vec> ua, ub;
+  std::vector<AgentState> scratch;
+  double largest_gap = 0.0, largest_control_gap = 0.0;
+  for (int k = 0; k < 300; ++k) {
+    const TargetState target{Vec(60 + 0.02 * k, 50, 0), Vec(2, 0, 0)};
+    grid.find(a, 9.0, 2, na);
+    grid.find(b, 9.0, 2, nb);
+    estimator.update(b, nb);
+    compute_controls(single, a, na, target, ua, scratch);
+    compute_controls(consensus, b, nb, target, ub, scratch, estimator.estimates());
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      largest_control_gap = std::max(largest_control_gap, (ua[i] - ub[i]).norm());
+      integrate(a[i], ua[i], 0.002);
+      integrate(b[i], ub[i], 0.002);
+    }
+    const CentreOfMass ca = flock_centre_of_mass(a), cb = flock_centre_of_mass(b);
+    largest_gap = std::max({largest_gap, (ca.q - cb.q).norm(), (ca.p - cb.p).norm()});
+  }
+  EXPECT_GT(largest_control_gap, 1.0);  // the agents do move differently
+  EXPECT_LT(largest_gap, 1e-9);
+}
+
 TEST(ComConsensus, LawNameRoundTrips) {
   EXPECT_EQ(law_name(Law::Consensus), "consensus");
   EXPECT_EQ(parse_law("consensus"), Law::Consensus);
