@@ -214,7 +214,7 @@ TEST(ComConsensus, InFreeSpaceTheCoMMovesExactlyAsWithSingleCom) {
     largest_gap = std::max({largest_gap, (ca.q - cb.q).norm(), (ca.p - cb.p).norm()});
   }
   EXPECT_GT(largest_control_gap, 1.0);  // the agents do move differently
-  EXPECT_LT(largest_gap, 1e-9);
+  EXPECT_LT(largest_gap, 1e-9) << largest_gap;
 }
 
 TEST(ComConsensus, LawNameRoundTrips) {
