@@ -29,7 +29,7 @@ SimSetup parse_sim_args(int argc, const char* const* argv, bool& help_shown) {
                      "Runs a scenario in the in-process reference engine (all agents in one process) and writes\n"
                      "metrics.csv, summary.json, final_state.csv, snapshots.csv and record.pb to --out.");
   cl.option("scenario", "FILE", "scenario file (protobuf text, e.g. scenarios/sine.pbtxt)")
-      .option("law", "LAW", "control law: nocom (eq. 9), single (eq. 13) or multi (eq. 14)", "multi")
+      .option("law", "LAW", "control law: nocom (eq. 9), single (eq. 13), multi (eq. 14) or consensus (eq. 13 with a consensus estimate of the CoM)", "multi")
       .option("agents", "N", "number of agents (overrides the scenario's n)")
       .option("seed", "S", "seed of the initial state (overrides the scenario's seed)")
       .option("initial", "FILE.csv", "start from this state (id,qx,qy[,qz],px,py[,pz]) instead of the seed")
@@ -43,7 +43,7 @@ SimSetup parse_sim_args(int argc, const char* const* argv, bool& help_shown) {
   s.scenario = io::load_scenario_file(cl.get("scenario"));
   const std::string law = cl.get("law");
   const auto parsed = parse_law(law);
-  if (!parsed) throw io::UsageError("--law must be nocom, single or multi, got '" + law + "'");
+  if (!parsed) throw io::UsageError("--law must be nocom, single, multi or consensus, got '" + law + "'");
   s.law = *parsed;
   if (auto n = cl.get_int_optional("agents", 1, 1000000)) s.scenario.agents = static_cast<int>(*n);
   if (auto seed = cl.get_int_optional("seed", 0, INT64_MAX)) s.scenario.seed = static_cast<std::uint64_t>(*seed);
