@@ -10,6 +10,7 @@ add_executable(common_unit_tests
   initial_state_test.cpp
   backoff_test.cpp
   com_consensus_test.cpp
+  theorem1_3d_test.cpp
   age_histogram_test.cpp
 )
 target_link_libraries(common_unit_tests PRIVATE flocktrack::common GTest::gtest_main flocktrack::options)
