@@ -1,6 +1,7 @@
 # Benchmarks: executables and scripts that print figures; never timed tests.
 add_subdirectory(engine)
 add_subdirectory(consensus)
+add_subdirectory(udp_floor)
 # Discovery probes, one per vendor (fork/exec N participants with the
 # runtime's endpoint set; see docs/discovery-*.md).
 if("fastdds" IN_LIST FLOCKTRACK_BACKENDS)
