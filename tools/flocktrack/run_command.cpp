@@ -34,6 +34,7 @@
 #include "flocktrack/transport/backend.hpp"
 #include "flocktrack/transport/domain_lease.hpp"
 #include "flocktrack/transport/domain_ports.hpp"
+#include "flocktrack/world/realtime_world.hpp"
 #include "process_memory.hpp"
 #include "progress.hpp"
 
@@ -178,7 +179,7 @@ Fault parse_fault(const std::string& option, const std::string& text, bool with_
   if (f.count < 1 || f.count >= agents)
     throw io::UsageError("--" + option + " " + text + ": K must be 1.." + std::to_string(agents - 1) + " (one agent must stay)");
   if (!(f.at_s >= 0.0 && f.at_s < end_s))
-    throw io::UsageError("--" + option + " " + text + ": T must be within the run, 0 <= T < " + std::to_string(end_s) + " s");
+    throw io::UsageError("--" + option + " " + text + ": T must be within the run, 0 <= T < " + (std::ostringstream() << end_s).str() + " s");
   if (with_duration && !(f.duration_s > 0.0 && f.duration_s <= 3600.0))
     throw io::UsageError("--" + option + " " + text + ": D must be > 0 and <= 3600 s");
   return f;
@@ -371,9 +372,18 @@ int run_command(int argc, const char* const* argv, const char*) {
     mode = cl.get("mode");
     if (mode != "lockstep" && mode != "realtime")
       throw io::UsageError("--mode must be lockstep or realtime, got '" + mode + "'");
-    if (mode == "realtime")
+    if (mode == "realtime") {
+      try {
+        world::body_every_steps(cl.get_double("control-hz"), scenario.dt);  // fail here, not in the world
+      } catch (const std::invalid_argument& e) {
+        throw io::UsageError(e.what());
+      }
+      const double scale = cl.get_double("time-scale");
+      if (!(scale > 0.0 && scale <= 1000.0))
+        throw io::UsageError("--time-scale must be > 0 and <= 1000, got " + cl.get("time-scale"));
       world_args.insert(world_args.end(), {"--mode", "realtime", "--time-scale", cl.get("time-scale"), "--control-hz",
                                            cl.get("control-hz")});
+    }
     const double end_s = scenario.steps * scenario.dt;
     if (auto k = cl.get_optional("kill")) kill_fault = parse_fault("kill", *k, false, agents, end_s);
     if (auto p = cl.get_optional("pause")) pause_fault = parse_fault("pause", *p, true, agents, end_s);

@@ -8,6 +8,7 @@
 #include <optional>
 #include <random>
 #include <set>
+#include <sstream>
 #include <stdexcept>
 
 #include "flocktrack/common/age_histogram.hpp"
@@ -24,8 +25,12 @@ int body_every_steps(double control_hz, double dt) {
   const double steps = 1.0 / (control_hz * dt);
   const double whole = std::round(steps);
   if (!(control_hz > 0.0) || !std::isfinite(steps) || whole < 1.0 || std::abs(steps - whole) > 1e-6 * whole)
-    throw std::invalid_argument("--control-hz " + std::to_string(control_hz) + " is not a whole divisor of the " +
-                                "scenario's step rate 1/dt = " + std::to_string(1.0 / dt) + " Hz");
+  {
+    std::ostringstream why;
+    why << "--control-hz " << control_hz << " is not a whole divisor of the scenario's step rate 1/dt = " << 1.0 / dt
+        << " Hz (1/(H*dt) = " << steps << " steps)";
+    throw std::invalid_argument(why.str());
+  }
   return static_cast<int>(whole);
 }
 
