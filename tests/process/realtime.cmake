@@ -13,6 +13,7 @@ foreach(b IN LISTS FLOCKTRACK_BACKENDS)
   math(EXPR lossy "22 + ${i}")
   math(EXPR killed "24 + ${i}")
   math(EXPR world_killed "26 + ${i}")
+  math(EXPR paused "28 + ${i}")
   # 30 agents x 300 steps, no fault: final positions and error within 25 % of lock-step's.
   flocktrack_process_test(process.realtime.clean.${b} realtime.sh process 600 ${clean} ${b} 30 300 0 0.25)
   # 10 % of every UDP datagram dropped in the launcher's own network namespace (needs root and iptables).
@@ -21,4 +22,6 @@ foreach(b IN LISTS FLOCKTRACK_BACKENDS)
   flocktrack_process_test(process.realtime.killed.${b} realtime_killed.sh process 600 ${killed} ${b} 30 300 0.3)
   # The world SIGKILLed mid-run: its 4 agents leave by themselves within 5 s + 3 s slack.
   flocktrack_process_test(process.realtime.world_killed.${b} realtime_world_killed.sh process 300 ${world_killed} ${b} 4)
+  # 2 of 20 agents stopped at t = 0.3 s for 4 s with --agent-timeout 2 s: held, dropped, exit 1 on resuming.
+  flocktrack_process_test(process.realtime.paused.${b} realtime_paused.sh process 600 ${paused} ${b} 20 600 2 0.3 4 2)
 endforeach()

@@ -1,0 +1,41 @@
+#!/usr/bin/env bash
+# Real-time mode with the launcher's --pause: K agents SIGSTOPped at
+# simulated time T for D wall seconds, longer than --agent-timeout. The rule
+# (docs/realtime.md): their last control is held until --agent-timeout
+# passes without a new one, then they are dropped and their Assignment
+# revoked; on SIGCONT each reads the revocation and exits 1 saying so.
+# usage: realtime_paused.sh DOMAIN DDS [AGENTS] [STEPS] [K] [T] [D] [AGENT_TIMEOUT]
+source "$(dirname "$0")/faults_lib.sh"
+DOMAIN=$1 DDS=$2 AGENTS=${3:-20} STEPS=${4:-600} K=${5:-2} T=${6:-0.3} D=${7:-4} AGENT_TIMEOUT=${8:-2}
+fresh_work
+trap cleanup_owned EXIT
+
+run=$WORK/run
+"$BIN/flocktrack" run --scenario "$SRC/scenarios/sine.pbtxt" --law multi --agents "$AGENTS" --steps "$STEPS" \
+  --domain "$DOMAIN" --dds "$DDS" --out "$run" --mode realtime --time-scale 0.1 --control-hz 50 \
+  --agent-timeout "$AGENT_TIMEOUT" --pause "$K@$T,$D" > "$WORK/launcher.txt" 2>&1 &
+launcher=$!
+own "$launcher"
+wait_until 300 all_ids_known "$run" "$AGENTS" || fail "not all agents joined: $(tail -3 "$WORK/launcher.txt")"
+own_run "$run"
+wait_exit "$launcher" 600
+[ "$EXIT_CODE" = 0 ] || fail "flocktrack run exited $EXIT_CODE: $(tail -5 "$WORK/launcher.txt"); world: $(tail -5 "$run/logs/world.log")"
+
+s=$run/summary.json
+[ "$(json "$s" "d['completed']")" = True ] || fail "run not completed: $(json "$s" "d.get('reason')")"
+paused=$(json "$s" "' '.join(map(str, sorted(d['paused'])))")
+[ "$(json "$s" "len(d['paused'])")" = "$K" ] || fail "paused = $(json "$s" "d['paused']"), wanted $K"
+[ "$(json "$s" "sorted(d['dropped_agents']) == sorted(d['paused']) and d['killed'] == []")" = True ] ||
+  fail "dropped $(json "$s" "d['dropped_agents']"), paused $(json "$s" "d['paused']")"
+for id in $paused; do
+  grep -qE "world: agent $id dropped at step [0-9]+: no new control for [0-9]+ ms" "$run/logs/world.log" ||
+    fail "no drop line for paused id $id: $(grep -m3 dropped "$run/logs/world.log")"
+  log=$run/logs/id-$id.log
+  grep -q "the world dropped this agent" "$log" || fail "paused id $id did not learn it was dropped: $(tail -3 "$log")"
+  pid=$(pid_of_id "$run" "$id")
+  code=$(awk -F, -v p="$pid" '$2 == p {print $3}' "$run/logs/processes.csv")
+  [ "$code" = 1 ] || fail "paused id $id (pid $pid) exited $code, wanted 1"
+done
+echo "PASS: $DDS real-time, $AGENTS agents, $K paused at t = $T s for $D s (ids $paused), --agent-timeout" \
+  "$AGENT_TIMEOUT s: held, then dropped; on resuming each exited 1 saying so; run completed with" \
+  "$(json "$s" "d['agents_final']") agents"
