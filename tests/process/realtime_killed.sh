@@ -17,7 +17,7 @@ run=$WORK/run
 launcher=$!
 own "$launcher"
 wait_until 300 all_ids_known "$run" "$AGENTS" || fail "not all agents joined: $(tail -3 "$WORK/launcher.txt")"
-own_run "$run"
+own_run "$run" || true  # own() fails under pipefail for a process already gone (a killed agent)
 wait_exit "$launcher" 600
 [ "$EXIT_CODE" = 0 ] || fail "flocktrack run exited $EXIT_CODE: $(tail -5 "$WORK/launcher.txt"); world: $(tail -5 "$run/logs/world.log")"
 
