@@ -53,14 +53,18 @@ TEST(LateMatchResend, NowThenFourAndEightMsLaterThenNoMore) {
   EXPECT_TRUE(r.due(t0 + std::chrono::seconds(2)));
 }
 
-TEST(HealthyStepTime, IsTheShortestOfTheLast32Steps) {
+TEST(HealthyStepTime, IsTheMedianOfTheLast32Steps) {
   HealthyStepTime t;
   EXPECT_EQ(t.get(), milliseconds(0));
   t.record(milliseconds(40));
-  t.record(milliseconds(600));  // a step with a repair does not raise it
   EXPECT_EQ(t.get(), milliseconds(40));
+  for (int i = 0; i < 10; ++i) t.record(milliseconds(60));
+  for (int i = 0; i < 5; ++i) t.record(milliseconds(900));  // steps with a repair do not raise it
+  EXPECT_EQ(t.get(), milliseconds(60));
+  t.record(milliseconds(10));  // nor does one unusually quick step lower it
+  EXPECT_EQ(t.get(), milliseconds(60));
   for (int i = 0; i < 32; ++i) t.record(milliseconds(90));
-  EXPECT_EQ(t.get(), milliseconds(90));  // the 40 ms step has left the window
+  EXPECT_EQ(t.get(), milliseconds(90));  // the older steps have left the window
 }
 
 }  // namespace

@@ -81,10 +81,13 @@ class LateMatchResend {
   Clock::time_point due_{};
 };
 
-// How long a step takes when nothing had to be repaired: the shortest of the
-// last 32 steps. The first repeat is scaled on it, not on a mean, which
-// steps with repairs (loss, late matches) would pull up until every repair
-// waited for the cap.
+// How long a healthy step takes: the median of the last 32 steps. The first
+// repeat is scaled on it. Not on the mean, which a few very slow steps
+// (loss, a paused process) would pull up until every repair waited for the
+// cap; and not on the shortest step, which on a shared, noisy machine is
+// far below a typical one, so that ordinary steps repeated their samples
+// for nothing and loaded the machine further (at 60 agents under load,
+// ~0.2 needless repeats per agent-step).
 class HealthyStepTime {
  public:
   void record(Backoff::Clock::duration step) {
@@ -93,7 +96,11 @@ class HealthyStepTime {
   }
   Backoff::Clock::duration get() const {
     if (count_ == 0) return Backoff::Clock::duration::zero();
-    return *std::min_element(recent_.begin(), recent_.begin() + static_cast<std::ptrdiff_t>(count_));
+    std::array<Backoff::Clock::duration, 32> sorted = recent_;
+    const auto end = sorted.begin() + static_cast<std::ptrdiff_t>(count_);
+    const auto middle = sorted.begin() + static_cast<std::ptrdiff_t>(count_ / 2);
+    std::nth_element(sorted.begin(), middle, end);
+    return *middle;
   }
 
  private:
