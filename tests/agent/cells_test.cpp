@@ -77,6 +77,67 @@ TEST(Cells, BallIsCoveredAndNothingFarIsIncluded) {
   }
 }
 
+// In 3-D the ball is a sphere: every point within r lies in a listed cell,
+// every listed cell comes within r, and the cells span z as well.
+TEST(Cells, ThreeDimensionalBallIsCoveredAndNothingFarIsIncluded) {
+  auto s = scheme(3.0);
+  s.dimensions = 3;
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-50, 50), normal_ish(-1, 1), rad(0, 1);
+  const double r = 9.0;
+  for (int trial = 0; trial < 100; ++trial) {
+    const Vec q(u(rng), u(rng), u(rng));
+    const auto cells = fa::cells_within(q, r, s);
+    ASSERT_TRUE(std::is_sorted(cells.begin(), cells.end()));
+    for (int k = 0; k < 100; ++k) {  // uniform in the ball: a random direction, radius r·cbrt(U)
+      Vec dir(normal_ish(rng), normal_ish(rng), normal_ish(rng));
+      if (dir.norm() > 1.0 || dir.norm() < 1e-6) continue;  // rejection: uniform directions
+      const Vec p = q + dir.normalized() * (r * std::cbrt(rad(rng)));
+      EXPECT_TRUE(std::binary_search(cells.begin(), cells.end(), fa::cell_index(p, s)));
+    }
+    long long z_lo = cells.front()[2], z_hi = z_lo;
+    for (const auto& c : cells) {
+      double gap2 = 0;
+      for (int d = 0; d < 3; ++d) {
+        const double lo = c[d] * s.side, hi = lo + s.side;
+        const double g = q[d] < lo ? lo - q[d] : (q[d] > hi ? q[d] - hi : 0.0);
+        gap2 += g * g;
+      }
+      EXPECT_LE(gap2, r * r);
+      z_lo = std::min(z_lo, c[2]);
+      z_hi = std::max(z_hi, c[2]);
+    }
+    EXPECT_GE(z_hi - z_lo + 1, 6);  // a 18 m wide ball over 3 m cells
+    // fewer cells than the bounding cube of the ball: the corners are left out
+    EXPECT_LT(cells.size(), static_cast<std::size_t>(8 * 8 * 8));
+  }
+}
+
+TEST(Cells, ThreeDimensionalRegionsSplitZ) {
+  auto s = scheme(3.0, 6);
+  s.dimensions = 3;
+  // z from 8.5 to 26.5 crosses the region edge at z = 18; x and y stay in region 0
+  const auto interest = fa::interest_of(fa::cells_within(Vec(1.5, 1.5, 17.5), 9.0, s), s);
+  EXPECT_EQ(interest.count("r0_0_0"), 1u);
+  EXPECT_EQ(interest.count("r0_0_1"), 1u);
+  for (const auto& [region, names] : interest)
+    for (const auto& name : names) EXPECT_EQ(std::count(name.begin(), name.end(), '_'), 2) << name;
+}
+
+TEST(Subscription, ThreeDimensionalMoveInZAloneResubscribes) {
+  auto s = scheme(3.0);
+  s.dimensions = 3;
+  s.margin = 0.0;
+  s.slack = 1.0;
+  fa::Subscription sub(9.0, s);
+  fa::Interest interest;
+  EXPECT_TRUE(sub.update(Vec(0.5, 0.5, 0.5), interest));
+  EXPECT_FALSE(sub.update(Vec(0.5, 0.5, 0.9), interest));  // 0.4 m up: still covered
+  EXPECT_TRUE(sub.update(Vec(0.5, 0.5, 4.0), interest));   // 3.5 m up: beyond the slack
+  const auto needed = fa::cells_within(Vec(0.5, 0.5, 4.0), 9.0, s);
+  EXPECT_TRUE(std::includes(sub.current().begin(), sub.current().end(), needed.begin(), needed.end()));
+}
+
 TEST(Cells, InterestGroupsEveryCellUnderItsRegion) {
   const auto s = scheme(3.0, 6);
   const auto cells = fa::cells_within(Vec(17.5, -0.5, 0), 9.0, s);

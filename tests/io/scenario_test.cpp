@@ -73,6 +73,60 @@ TEST(Scenario, OtherReferenceFilesLoad) {
   EXPECT_EQ(cf.steps, 2500);
 }
 
+// The 3-D variants (../shared/scenarios/README.md): the 2-D scenario's values
+// with m = 3, spheres at z = 45, the target's 2-D motion at z = 45, no gap
+// count; their free variants without obstacles. tests/common's Theorem 1 in
+// 3-D writes these values out, so this pins them.
+TEST(Scenario, ThreeDReferenceFilesLoad) {
+  for (const char* base : {"sine", "circle"}) {
+    const Scenario flat = load_scenario_file(scenario_path(base));
+    for (const std::string suffix : {"3d", "3d_free"}) {
+      const std::string name = base + suffix;
+      SCOPED_TRACE(name);
+      const Scenario s = load_scenario_file(scenario_path(name));
+      EXPECT_EQ(s.name, name);
+      EXPECT_EQ(s.dimensions, 3);
+      EXPECT_EQ(s.agents, 120);
+      EXPECT_EQ(s.seed, 20090512u);
+      EXPECT_EQ(s.box_lo, 0.0);
+      EXPECT_EQ(s.box_hi, 90.0);
+      EXPECT_EQ(s.dt, flat.dt);
+      EXPECT_EQ(s.steps, flat.steps);
+      EXPECT_EQ(s.params.epsilon, flat.params.epsilon);
+      EXPECT_EQ(s.params.a, flat.params.a);
+      EXPECT_EQ(s.params.b, flat.params.b);
+      EXPECT_EQ(s.params.d, flat.params.d);
+      EXPECT_EQ(s.params.r, flat.params.r);
+      EXPECT_EQ(s.params.h_alpha, flat.params.h_alpha);
+      EXPECT_EQ(s.params.h_beta, flat.params.h_beta);
+      EXPECT_EQ(s.params.r_prime, flat.params.r_prime);
+      const double g3[] = {s.gains.c1_alpha, s.gains.c2_alpha, s.gains.c1_beta, s.gains.c2_beta, s.gains.c1_mt,
+                           s.gains.c2_mt,    s.gains.c1_sc,    s.gains.c2_sc,   s.gains.c1_mc,   s.gains.c2_mc};
+      const double g2[] = {flat.gains.c1_alpha, flat.gains.c2_alpha, flat.gains.c1_beta, flat.gains.c2_beta,
+                           flat.gains.c1_mt,    flat.gains.c2_mt,    flat.gains.c1_sc,   flat.gains.c2_sc,
+                           flat.gains.c1_mc,    flat.gains.c2_mc};
+      for (int i = 0; i < 10; ++i) EXPECT_EQ(g3[i], g2[i]) << "gain " << i;
+      EXPECT_FALSE(s.gap_time.has_value());  // the gap count is a 2-D notion
+      ASSERT_NE(s.target, nullptr);
+      for (double t : {0.0, 1.0, 2.5, 4.0}) {
+        const Vec q3 = s.target->position(t), q2 = flat.target->position(t);
+        EXPECT_EQ(q3.x(), q2.x());
+        EXPECT_EQ(q3.y(), q2.y());
+        EXPECT_EQ(q3.z(), 45.0);
+      }
+      if (suffix == "3d_free") {
+        EXPECT_TRUE(s.obstacles.empty());
+        continue;
+      }
+      ASSERT_EQ(s.obstacles.size(), flat.obstacles.size());
+      for (std::size_t i = 0; i < s.obstacles.size(); ++i) {
+        EXPECT_EQ(s.obstacles[i].centre, Vec(flat.obstacles[i].centre.x(), flat.obstacles[i].centre.y(), 45));
+        EXPECT_EQ(s.obstacles[i].radius, 24.0);
+      }
+    }
+  }
+}
+
 TEST(Scenario, SkipTarget) {
   const Scenario s = parse_scenario(sine_text(), source_dir(), TargetLoading::Skip);
   EXPECT_EQ(s.target, nullptr);
