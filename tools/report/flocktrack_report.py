@@ -330,11 +330,14 @@ def pick_snapshot_indices(run):
     last = len(steps) - 1
     connected, _ = pick_connected(times, run["metrics"])
     gap_time = run["summary"].get("gap_time")
-    clearance = run["metrics"]["min_obstacle_clearance"]
+    obstacles = obstacle_list(run["summary"])
     if gap_time is not None and math.isfinite(float(gap_time)):
         obstacle = nearest_index(times, float(gap_time))
-    elif np.isfinite(clearance).any():  # no gap (3-D): when the flock comes closest to an obstacle
-        obstacle = nearest_index(times, run["metrics"]["t"][np.nanargmin(clearance)])
+    elif obstacles:  # no gap count (3-D): when the CoM passes closest to the obstacles' centroid
+        m = run["metrics"]
+        centroid = np.mean([(cx, cy) for cx, cy, _ in obstacles], axis=0)
+        dist = np.hypot(m["com_x"] - centroid[0], m["com_y"] - centroid[1])
+        obstacle = nearest_index(times, m["t"][int(np.argmin(dist))])
     else:
         obstacle = last // 2
     return steps, times, [0, connected, obstacle, last]
