@@ -16,6 +16,7 @@
 #include <cmath>
 #include <functional>
 #include <iostream>
+#include <ostream>
 #include <vector>
 
 #include "flocktrack/common/flock.hpp"
@@ -96,6 +97,7 @@ struct Case {
   TargetPath path;
   int steps;
 };
+void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }  // not its bytes in test names
 
 class Theorem1In3D : public ::testing::TestWithParam<Case> {};
 
