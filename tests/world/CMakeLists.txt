@@ -1,11 +1,10 @@
 # Tests of flocktrack::world::Simulation (the in-process engine), the paper's
-# Theorem 1 on the free-space scenarios, `flocktrack sim` end to end, and a
-# bounded fuzz of the scenario and --initial CSV readers.
+# Theorem 1 on the free-space scenarios and `flocktrack sim` end to end (the
+# readers' fuzz harness is in tests/fuzz).
 add_executable(world_unit_tests
   simulation_test.cpp
   theorem1_test.cpp
   sim_cli_test.cpp
-  fuzz_readers_test.cpp
   control_check_test.cpp
   agent_liveness_test.cpp
   realtime_world_test.cpp
