@@ -11,15 +11,19 @@
 namespace flocktrack::io {
 namespace {
 
+// Every comma separates two cells: "a,b," is three cells, the last empty
+// (getline would drop it, and a row with a trailing comma would read).
 std::vector<std::string> split(const std::string& line) {
   std::vector<std::string> cells;
-  std::stringstream s(line);
-  for (std::string cell; std::getline(s, cell, ',');) {
+  for (std::size_t start = 0;;) {
+    const std::size_t comma = line.find(',', start);
+    std::string cell = line.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
     while (!cell.empty() && (cell.back() == '\r' || cell.back() == ' ')) cell.pop_back();
     while (!cell.empty() && cell.front() == ' ') cell.erase(cell.begin());
-    cells.push_back(cell);
+    cells.push_back(std::move(cell));
+    if (comma == std::string::npos) return cells;
+    start = comma + 1;
   }
-  return cells;
 }
 
 std::string joined(const std::vector<std::string>& v) {

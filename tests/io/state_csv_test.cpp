@@ -107,6 +107,9 @@ TEST(StateCsv, OtherErrors) {
   const auto f = dir / "bad.csv";
   EXPECT_HAS(csv_error(f, "id,x,y,px,py\n0,1,2,3,4\n"), "header must be 'id,qx,qy,px,py'; column 2 is not 'qx'");
   EXPECT_HAS(csv_error(f, "id,qx,qy,px,py\n0,1,2,3,4\n1,1,2,3\n"), "line 3: expected 5 columns, got 4");
+  // A trailing comma is a sixth, empty column (it was dropped and the row read).
+  EXPECT_HAS(csv_error(f, "id,qx,qy,px,py\n0,1,2,3,4,\n"), "line 2: expected 5 columns, got 6");
+  EXPECT_HAS(csv_error(f, "id,qx,qy,px,py,\n0,1,2,3,4\n"), "it has 6 columns, not 5");
   EXPECT_HAS(csv_error(f, "id,qx,qy,px,py\n0,1,abc,3,4\n"), "line 2, column qy: not a number");
   EXPECT_HAS(csv_error(f, "id,qx,qy,px,py\n0,1,nan,3,4\n"), "line 2, column qy: value must be finite");
   EXPECT_HAS(csv_error(f, "id,qx,qy,px,py\n"), "has no agents");
