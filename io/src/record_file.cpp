@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <google/protobuf/io/coded_stream.h>
 #include <google/protobuf/io/zero_copy_stream_impl.h>
+#include <google/protobuf/stubs/logging.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -126,6 +127,9 @@ RecordCheck check_record(const std::filesystem::path& path) {
       return cut("(" + std::to_string(have) + " of its " + std::to_string(size) + " bytes)");
     }
     proto::Frame frame;
+    // Not a frame is said below, once; protobuf would also log each bad
+    // string field (invalid UTF-8) to stderr.
+    const google::protobuf::LogSilencer quiet;
     if (!frame.ParseFromString(body)) {
       r.status = Status::NotARecord;
       r.problem = at(index, r.valid_bytes) + ": " + std::to_string(size) + " bytes that are not a frame";
