@@ -125,7 +125,7 @@ class Session {
     if (w != Wait::Ready) return w;
     spdlog::info("agent {}: joined as id {} ({} law, {} agents)", getpid(), id_, config_.law, config_.agents);
     // My body alone: a subtopic per agent, so discovery never shows me the others' body writers.
-    body_reader_ = p_.create_reader<Body>({}, "a" + std::to_string(id_));
+    body_reader_ = p_.create_reader<Body>({}, transport::body_subtopic(id_));
     CellScheme cells = options_.cells;
     cells.dimensions = scenario_.dimensions;
     everyone_ = law_ == Law::SingleCom;  // Single-CoM hears all agents, on purpose
@@ -145,7 +145,7 @@ class Session {
           if (have_body_) return true;
           if (k > 0 && renewal.due(Clock::now())) {  // as in gather(): a match that never completed
             spdlog::info("agent {}: step {}: renewing the body reader", id_, k);
-            body_reader_ = p_.create_reader<Body>({}, "a" + std::to_string(id_));
+            body_reader_ = p_.create_reader<Body>({}, transport::body_subtopic(id_));
           }
           return false;
         },
@@ -275,10 +275,14 @@ class Session {
     }
   }
 
+  // Whether every state of the step is here; if not, `missing_` says how
+  // many more samples must arrive at the least.
   bool complete() {
     collect(neighbours_, everyone_states_);
-    if (static_cast<int>(neighbours_.size()) < body_.expected_neighbours) return false;
-    return !everyone_ || static_cast<int>(everyone_states_.size()) >= body_.alive - 1;
+    int missing = body_.expected_neighbours - static_cast<int>(neighbours_.size());
+    if (everyone_) missing = std::max(missing, body_.alive - 1 - static_cast<int>(everyone_states_.size()));
+    missing_ = std::max(missing, 0);
+    return missing_ == 0;
   }
 
   // ---- receiving ----------------------------------------------------------------
@@ -406,7 +410,9 @@ class Session {
                     " ms while waiting for " + what + ": it is gone");
       auto wake = std::min(deadline, now + milliseconds(100));
       if (published_) wake = std::min(wake, next_repeat());
-      p_.wait_for_data(std::max(milliseconds(1), std::chrono::ceil<milliseconds>(wake - now)));
+      p_.wait_for_data(std::max(milliseconds(1), std::chrono::ceil<milliseconds>(wake - now)),
+                       static_cast<std::uint64_t>(std::max(missing_, 1)));
+      missing_ = 1;
     }
   }
 
@@ -446,6 +452,7 @@ class Session {
   bool published_ = false;  // a state was published: repeats may be due
   std::uint64_t state_matches_seen_ = 0, control_matches_seen_ = 0;
   std::vector<AgentState> neighbours_, everyone_states_;
+  int missing_ = 1;  // samples the current wait needs at the least (a wake hint only)
   // law consensus: this agent's share, estimate x_i and the state it was made at
   ConsensusShare share_;
   std::vector<ConsensusShare> heard_;

@@ -37,14 +37,6 @@ std::uint64_t random_token() {
   return (static_cast<std::uint64_t>(rd()) << 32) ^ rd() ^ static_cast<std::uint64_t>(getpid());
 }
 
-// The agent's own body subtopic, "a<id>" (appended, not `"a" + ...`, which
-// trips GCC 12's false -Wrestrict warning).
-std::string body_subtopic(std::int32_t id) {
-  std::string topic = "a";
-  topic += std::to_string(id);
-  return topic;
-}
-
 std::string host_name() {
   char buf[256] = {0};
   gethostname(buf, sizeof buf - 1);
@@ -120,7 +112,7 @@ class RealtimeSession {
     }
     spdlog::info("agent {}: joined as id {} (real-time, {} law, {} agents, {} Hz, time scale {})", getpid(), id_,
                  config_.law, config_.agents, rt_.control_hz, rt_.time_scale);
-    body_reader_ = p_.create_reader<Body>({}, body_subtopic(id_));
+    body_reader_ = p_.create_reader<Body>({}, transport::body_subtopic(id_));
     CellScheme cells = options_.cells;
     cells.dimensions = scenario_.dimensions;
     everyone_ = law_ == Law::SingleCom;
@@ -153,7 +145,7 @@ class RealtimeSession {
       if (have_body_ && now - body_at_ > std::chrono::seconds(2) && now >= next_renewal_) {
         // No body for long while the world heartbeats: a match that never completed.
         spdlog::info("agent {}: no body for 2 s, renewing the body reader", id_);
-        body_reader_ = p_.create_reader<Body>({}, body_subtopic(id_));
+        body_reader_ = p_.create_reader<Body>({}, transport::body_subtopic(id_));
         next_renewal_ = now + std::chrono::seconds(4);
       }
       auto wake = now + milliseconds(100);

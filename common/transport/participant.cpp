@@ -1,20 +1,26 @@
 #include "flocktrack/transport/participant.hpp"
 
+#include <algorithm>
+
 namespace flocktrack::transport {
 
-bool Participant::wait_for_data(std::chrono::milliseconds timeout) {
+bool Participant::wait_for_data(std::chrono::milliseconds timeout, std::uint64_t at_least) {
   std::unique_lock<std::mutex> lock(wake_mutex_);
-  const bool woke = wake_.wait_for(lock, timeout, [&] { return data_generation_ != seen_generation_; });
+  wanted_ = std::max<std::uint64_t>(1, at_least);
+  const bool woke = wake_.wait_for(lock, timeout, [&] { return data_generation_ - seen_generation_ >= wanted_; });
   seen_generation_ = data_generation_;
+  wanted_ = 1;
   return woke;
 }
 
 void Participant::notify_data() {
+  bool wake = false;
   {
     std::lock_guard<std::mutex> lock(wake_mutex_);
     ++data_generation_;
+    wake = data_generation_ - seen_generation_ >= wanted_;
   }
-  wake_.notify_all();
+  if (wake) wake_.notify_all();
 }
 
 }  // namespace flocktrack::transport

@@ -14,7 +14,7 @@ proc_state() { sed 's/.*) //' "/proc/$1/stat" 2> /dev/null | awk '{print $1}'; }
 own() {
   local p s
   for p in "$@"; do
-    s=$(proc_start "$p")
+    s=$(proc_start "$p" || true)  # the process may be gone already (pipefail)
     [ -n "$s" ] && OWNED_START[$p]=$s
   done
   return 0

@@ -134,7 +134,7 @@ class RealtimeSession {
     slot.pid = j.pid;
     slot.host = j.host;
     slot.local = find_local_agent(j.pid, j.host);
-    slot.body_writer = p_.create_writer<Body>({}, "a" + std::to_string(id));
+    slot.body_writer = p_.create_writer<Body>({}, transport::body_subtopic(id));
     slots_.push_back(std::move(slot));
     assignment_writer_->write({j.token, id});
     spdlog::info("world: agent pid {} on {} is id {} ({}/{})", j.pid, j.host, id, id + 1, n_);

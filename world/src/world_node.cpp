@@ -138,7 +138,7 @@ class WorldSession {
     slot.pid = j.pid;
     slot.host = j.host;
     slot.local = find_local_agent(j.pid, j.host);
-    slot.body_writer = p_.create_writer<Body>({}, "a" + std::to_string(id));  // agent id alone reads it
+    slot.body_writer = p_.create_writer<Body>({}, transport::body_subtopic(id));  // agent id alone reads it
     slots_.push_back(std::move(slot));
     assignment_writer_->write({j.token, id});
     spdlog::info("world: agent pid {} on {} is id {} ({}/{}){}", j.pid, j.host, id, id + 1, n_,
@@ -302,8 +302,11 @@ class WorldSession {
         }
         wake = std::min({wake, s.resend[i].next_due(), s.late_resend[i].next_due()});
       }
-      if (s.answered + s.dropped < static_cast<int>(s.agents.size()))
-        p_.wait_for_data(std::max(milliseconds(1), std::chrono::ceil<milliseconds>(wake - Clock::now())));
+      // Woken when the last control may be here, not by each one (a wake hint:
+      // the timeout still bounds the wait for liveness checks and re-sends).
+      if (const int waiting = static_cast<int>(s.agents.size()) - s.answered - s.dropped; waiting > 0)
+        p_.wait_for_data(std::max(milliseconds(1), std::chrono::ceil<milliseconds>(wake - Clock::now())),
+                         static_cast<std::uint64_t>(waiting));
     }
     return Outcome::Continue;
   }

@@ -463,6 +463,29 @@ TEST_P(Conformance, ADeliveryWakesTheReadersParticipant) {
   EXPECT_EQ(r->take(got), 1u);
 }
 
+// The wake hint: a caller that needs k samples is woken by the k-th, not
+// before it (each wake is a context switch), and still on its timeout.
+TEST_P(Conformance, AWaitForSeveralSamplesWakesOnTheLastOfThem) {
+  auto a = make("a"), b = make("b");
+  auto w = writer<ft::NeighborState>(*a);
+  auto r = reader<ft::NeighborState>(*b);
+  ASSERT_TRUE(matched(*w, 1) && matched(*r, 1));
+  for (int i = 0; i < 100 && b->wait_for_data(0ms); ++i) {
+  }  // consume what discovery may have signalled
+  w->write(sample<ft::NeighborState>(1, 1));
+  std::vector<ft::NeighborState> got;
+  ASSERT_TRUE(eventually([&] { return r->take(got) > 0 || !got.empty(); }));
+  // One of the three samples asked for is here: the wait ends on its timeout.
+  EXPECT_FALSE(b->wait_for_data(dds() ? 300ms : 0ms, 3));
+  w->write(sample<ft::NeighborState>(2, 1));
+  w->write(sample<ft::NeighborState>(3, 1));
+  EXPECT_TRUE(b->wait_for_data(10s, 2));
+  EXPECT_TRUE(eventually([&] {
+    r->take(got);
+    return got.size() == 3;
+  }));
+}
+
 TEST_P(Conformance, FiftyInstancesOfEveryKeyedTopicAreKept) {
   auto a = make("a"), b = make("b");
   for_each_topic([&]<class T>() {

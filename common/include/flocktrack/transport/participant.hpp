@@ -148,10 +148,15 @@ class Participant {
     return std::make_unique<Reader<T>>(make_reader(id, dds_topic_name(id, subtopic), partitions), counters_);
   }
 
-  // Blocks until some reader of this participant got data since the last
-  // call, or the timeout passed. Returns false on timeout. Spurious true is
-  // allowed: callers re-check what they wait for.
-  bool wait_for_data(std::chrono::milliseconds timeout);
+  // Blocks until readers of this participant got `at_least` samples since
+  // the last call returned, or the timeout passed. Returns false on timeout.
+  // Spurious true is allowed: callers re-check what they wait for. A caller
+  // that knows it needs k more samples passes k, so that the k - 1 before
+  // the last do not each wake it (every wake is a context switch, and at 120
+  // agents on 2 cores the switches are most of the cost). Backends notify
+  // once per sample; one that notified once for several would only make the
+  // caller wait for its timeout.
+  bool wait_for_data(std::chrono::milliseconds timeout, std::uint64_t at_least = 1);
 
   Counters& counters() { return counters_; }
   const Counters& counters() const { return counters_; }
@@ -175,6 +180,7 @@ class Participant {
   std::condition_variable wake_;
   std::uint64_t data_generation_ = 0;
   std::uint64_t seen_generation_ = 0;
+  std::uint64_t wanted_ = 1;  // samples the waiting caller needs before a wake helps it
 };
 
 }  // namespace flocktrack::transport

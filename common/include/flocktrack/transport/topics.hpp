@@ -64,4 +64,12 @@ TopicQos topic_qos(Topic topic);
 // Throws std::invalid_argument unless subtopic is [A-Za-z0-9_]*.
 std::string dds_topic_name(Topic topic, const std::string& subtopic);
 
+// Agent `id`'s Body travels on a subtopic of its own, so that an agent's
+// discovery never shows it the other agents' body writers.
+inline std::string body_subtopic(int id) {
+  std::string s = "a";
+  s += std::to_string(id);  // appended: "a" + to_string() draws a false -Wrestrict from GCC 12
+  return s;
+}
+
 }  // namespace flocktrack::transport
