@@ -130,7 +130,7 @@ class Session {
     cells.dimensions = scenario_.dimensions;
     everyone_ = law_ == Law::SingleCom;  // Single-CoM hears all agents, on purpose
     exchange_.emplace(p_, scenario_.params.r, cells, everyone_);
-    inbox_.emplace(id_);
+    inbox_.emplace(id_, static_cast<std::int32_t>(config_.agents));
     last_load_ = p_.counters().snapshot();
     return Wait::Ready;
   }
@@ -319,7 +319,11 @@ class Session {
       body_reader_->take(bodies_);
       for (const Body& b : bodies_) {
         if (b.id != id_ || b.step != k_) continue;  // repeats of older steps
-        if (!plausible(b.q) || !plausible(b.p)) return fail("the world sent an implausible body");
+        // A body the world cannot have sent: a huge expected_neighbours would wait forever.
+        if (!plausible(b.q) || !plausible(b.p) || !plausible(b.target_q) || !plausible(b.target_p) ||
+            b.expected_neighbours < 0 || b.expected_neighbours >= static_cast<std::int32_t>(config_.agents) ||
+            b.alive < 1 || b.alive > static_cast<std::int32_t>(config_.agents))
+          return fail("the world sent an implausible body (step " + std::to_string(b.step) + ")");
         world_seen_ = Clock::now();
         // A second Body(k) is a repeat, or a revision after a neighbour was dropped.
         body_ = b;

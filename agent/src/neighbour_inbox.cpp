@@ -30,7 +30,7 @@ void NeighbourInbox::set_step(std::uint32_t k) {
 }
 
 Offer NeighbourInbox::offer(const transport::NeighborState& s) {
-  if (s.id < 0 || s.id == self_ || !plausible(s.q) || !plausible(s.p)) return Offer::Implausible;
+  if (s.id < 0 || s.id >= flock_size_ || s.id == self_ || !plausible(s.q) || !plausible(s.p)) return Offer::Implausible;
   std::map<std::int32_t, transport::NeighborState>* slot = nullptr;
   if (s.step == step_) slot = &current_;
   else if (s.step == step_ + 1) slot = &next_;

@@ -45,7 +45,7 @@ and packets in and out of every host's interface, and per agent per step.
 Must run as root. Tears every namespace and process down on exit.
 
   --agents N          number of agent processes (hosts), 1..2000
-  --law L             nocom, single or multi
+  --law L             nocom, single, multi or consensus
   --steps K           steps of the run
   --dds VENDOR        fastdds or cyclonedds (world and agents)
   --out DIR           output folder (the world's outputs, wire.json, logs/)
@@ -95,7 +95,7 @@ is_int "$DOMAIN" && [ "$DOMAIN" -le 82 ] || die "--domain must be 0..82, got '$D
 is_int "$TIMEOUT" && [ "$TIMEOUT" -ge 1 ] || die "--timeout must be a positive number of seconds, got '$TIMEOUT'"
 is_int "$JOIN_TIMEOUT" && [ "$JOIN_TIMEOUT" -ge 1 ] || die "--join-timeout must be a positive integer, got '$JOIN_TIMEOUT'"
 is_int "$STAGGER_MS" || die "--stagger-ms must be a non-negative integer, got '$STAGGER_MS'"
-case "$LAW" in nocom|single|multi) ;; *) die "--law must be nocom, single or multi, got '$LAW'" ;; esac
+case "$LAW" in nocom|single|multi|consensus) ;; *) die "--law must be nocom, single, multi or consensus, got '$LAW'" ;; esac
 case "$DDS" in fastdds|cyclonedds) ;; *) die "--dds must be fastdds or cyclonedds, got '$DDS'" ;; esac
 case "$DISCOVERY" in
   peers) ;;

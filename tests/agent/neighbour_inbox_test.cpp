@@ -15,13 +15,14 @@ using flocktrack::agent::Offer;
 using flocktrack::transport::NeighborState;
 
 constexpr std::int32_t kSelf = 3;
+constexpr std::int32_t kFlock = 20;
 
 NeighborState state(std::int32_t id, std::uint32_t step, double x = 1.0) {
   return {id, step, {x, 2.0, 0.0}, {0.5, -0.25, 0.0}};
 }
 
 NeighbourInbox inbox_at(std::uint32_t k) {
-  NeighbourInbox inbox(kSelf);
+  NeighbourInbox inbox(kSelf, kFlock);
   inbox.set_step(k);
   return inbox;
 }
@@ -91,11 +92,14 @@ TEST(NeighbourInbox, RejectsImplausibleValues) {
   EXPECT_EQ(inbox.offer(state(7, 0)), Offer::Kept);
 }
 
-TEST(NeighbourInbox, RejectsItsOwnIdAndNegativeIds) {
+TEST(NeighbourInbox, RejectsItsOwnIdAndIdsOutsideTheFlock) {
   NeighbourInbox inbox = inbox_at(0);
   EXPECT_EQ(inbox.offer(state(kSelf, 0)), Offer::Implausible);
   EXPECT_EQ(inbox.offer(state(-1, 0)), Offer::Implausible);
+  EXPECT_EQ(inbox.offer(state(kFlock, 0)), Offer::Implausible);  // invented: ids are 0..n-1
+  EXPECT_EQ(inbox.offer(state(std::numeric_limits<std::int32_t>::max(), 0)), Offer::Implausible);
   EXPECT_TRUE(inbox.current().empty());
+  EXPECT_EQ(inbox.offer(state(kFlock - 1, 0)), Offer::Kept);
 }
 
 TEST(NeighbourInbox, TheSameStateAgainIsADuplicateKeptOnce) {

@@ -213,7 +213,8 @@ Outcome record_bytes(const std::string& bytes, const std::filesystem::path& dir)
 Outcome inbox_script(std::span<const std::uint8_t> bytes) {
   ByteSource in(bytes);
   const std::int32_t self = in.byte() % 12;
-  agent::NeighbourInbox inbox(self);
+  const std::int32_t flock = 12;
+  agent::NeighbourInbox inbox(self, flock);
   inbox.set_step(in.byte() % 4);
   // What we offered that was kept, per step: a kept state is never replaced.
   std::vector<transport::NeighborState> kept;
@@ -231,7 +232,7 @@ Outcome inbox_script(std::span<const std::uint8_t> bytes) {
     s.p = in.vec();
     ++offers;
     const agent::Offer verdict = inbox.offer(s);
-    const bool sane = s.id >= 0 && s.id != self && agent::plausible(s.q) && agent::plausible(s.p);
+    const bool sane = s.id >= 0 && s.id < flock && s.id != self && agent::plausible(s.q) && agent::plausible(s.p);
     if (!sane) {
       require(verdict == agent::Offer::Implausible, "kept or judged an implausible " + describe(s));
       ++rejected;
@@ -321,7 +322,10 @@ Outcome control_script(std::span<const std::uint8_t> bytes) {
       require(honest_u && true_set && exact_possible, "Exact without the true set and the true u");
     if (honest_u && true_set && exact_possible)
       require(verdict == world::ControlVerdict::Exact, "the honest control not Exact");
-    if (honest_u) require(verdict != world::ControlVerdict::Rejected, "the honest u rejected");
+    const bool possible_count =
+        c.neighbour_count >= 0 && c.neighbour_count < static_cast<std::int32_t>(t.truth.neighbour_count.size());
+    if (!possible_count) require(verdict == world::ControlVerdict::Rejected, "accepted an impossible neighbour count");
+    if (honest_u && possible_count) require(verdict != world::ControlVerdict::Rejected, "the honest u rejected");
     rejected += verdict == world::ControlVerdict::Rejected;
   }
   return rejected > 0 ? Outcome::Rejected : Outcome::Accepted;

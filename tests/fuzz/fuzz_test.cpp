@@ -183,9 +183,8 @@ TEST(FuzzMessages, ControlCheck) {
 // (negative, or more than the other agents) passes check_control as Inexact
 // when its u is within the bound, and world_node.cpp's miss count then
 // computes truth − count: INT32_MIN overflows (undefined behaviour), −10^6
-// adds a million misses. Disabled until check_control rejects it (the fix is
-// in the report of the fuzz session; world/ is not this test's to change).
-TEST(FuzzMessages, DISABLED_ImpossibleNeighbourCountIsRejected) {
+// adds a million misses: check_control rejects it.
+TEST(FuzzMessages, ImpossibleNeighbourCountIsRejected) {
   const io::Scenario tiny = io::load_scenario_file(source_dir() / "tests/data/tiny.pbtxt");
   world::Simulation sim(tiny, Law::MultiCom,
                         random_initial_state(tiny.agents, tiny.dimensions, tiny.seed, tiny.box_lo, tiny.box_hi));

@@ -97,7 +97,7 @@ TEST(SimCli, UsageErrorsExit2) {
   EXPECT_EQ(run(dir, "sim").exit_code, 2);  // --scenario is required
   const Result law = run(dir, "sim --scenario " + quoted(tiny_path()) + " --law best");
   EXPECT_EQ(law.exit_code, 2);
-  EXPECT_HAS(law.err, "--law must be nocom, single or multi, got 'best'");
+  EXPECT_HAS(law.err, "--law must be nocom, single, multi or consensus, got 'best'");
   const Result steps = run(dir, "sim --scenario " + quoted(tiny_path()) + " --steps 101");
   EXPECT_EQ(steps.exit_code, 2);
   EXPECT_HAS(steps.err, "--steps must be <= the scenario's 100 steps, got 101");

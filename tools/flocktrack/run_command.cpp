@@ -284,7 +284,7 @@ int run_command(int argc, const char* const* argv, const char*) {
                      "outputs to --out and every process's log to --out/logs.");
   const std::string backends = transport::built_backends_text();
   cl.option("scenario", "FILE", "scenario file (protobuf text, e.g. scenarios/sine.pbtxt)")
-      .option("law", "LAW", "nocom, single or multi", "multi")
+      .option("law", "LAW", std::string(kLawChoices), "multi")
       .option("agents", "N", "number of agent processes (default: the scenario's n)")
       .option("steps", "K", "stop after K steps (default: the scenario's duration)")
       .option("initial", "FILE.csv", "start from this state (id,qx,qy[,qz],px,py[,pz]); sets the agent count")
@@ -325,7 +325,7 @@ int run_command(int argc, const char* const* argv, const char*) {
     if (!cl.parse(argc, argv)) return 0;
     scenario = io::load_scenario_file(cl.get("scenario"));
     law = cl.get("law");
-    if (!parse_law(law)) throw io::UsageError("--law must be nocom, single or multi, got '" + law + "'");
+    if (!parse_law(law)) throw io::UsageError("--law must be " + std::string(kLawChoices) + ", got '" + law + "'");
     agents = static_cast<int>(cl.get_int_optional("agents", 1, 10000).value_or(scenario.agents));
     std::optional<std::string> initial = cl.get_optional("initial");
     if (initial) {

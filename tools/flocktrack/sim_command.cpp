@@ -43,7 +43,7 @@ SimSetup parse_sim_args(int argc, const char* const* argv, bool& help_shown) {
   s.scenario = io::load_scenario_file(cl.get("scenario"));
   const std::string law = cl.get("law");
   const auto parsed = parse_law(law);
-  if (!parsed) throw io::UsageError("--law must be nocom, single, multi or consensus, got '" + law + "'");
+  if (!parsed) throw io::UsageError("--law must be " + std::string(kLawChoices) + ", got '" + law + "'");
   s.law = *parsed;
   if (auto n = cl.get_int_optional("agents", 1, 1000000)) s.scenario.agents = static_cast<int>(*n);
   if (auto seed = cl.get_int_optional("seed", 0, INT64_MAX)) s.scenario.seed = static_cast<std::uint64_t>(*seed);

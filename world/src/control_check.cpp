@@ -32,6 +32,9 @@ ControlVerdict check_control(const transport::Control& c, const StepTruth& truth
                              bool checksum_covers_inputs) {
   const Vec u(c.u[0], c.u[1], c.u[2]);
   if (!u.allFinite() || !(u.norm() <= truth.u_bound)) return ControlVerdict::Rejected;
+  // An agent cannot have used fewer than no neighbours or more than the others.
+  if (c.neighbour_count < 0 || c.neighbour_count >= static_cast<int>(truth.neighbour_count.size()))
+    return ControlVerdict::Rejected;
   const bool true_set = c.neighbour_count == truth.neighbour_count[index] &&
                         c.neighbour_checksum == truth.neighbour_checksum[index];
   if (!exact_possible || !true_set) return ControlVerdict::Inexact;

@@ -21,7 +21,7 @@ int main(int argc, char** argv) {
                      "final_state.csv, snapshots.csv, load.csv and record.pb to --out.\n"
                      "Network (env): FLOCKTRACK_DDS_INTERFACE, FLOCKTRACK_DDS_PEERS, FLOCKTRACK_DDS_MULTICAST.");
   cl.option("scenario", "FILE", "scenario file (protobuf text)")
-      .option("law", "LAW", "nocom, single or multi", "multi")
+      .option("law", "LAW", std::string(kLawChoices), "multi")
       .option("agents", "N", "number of agents (overrides the scenario's n)")
       .option("initial", "FILE.csv", "start from this state (id,qx,qy[,qz],px,py[,pz]) instead of the seed")
       .option("steps", "K", "stop after K steps (default: the scenario's duration)")
@@ -52,7 +52,7 @@ int main(int argc, char** argv) {
     spdlog::set_level(spdlog::level::from_str(cl.get("log-level")));
     scenario = std::make_unique<io::Scenario>(io::load_scenario_file(cl.get("scenario")));
     const auto law = parse_law(cl.get("law"));
-    if (!law) throw io::UsageError("--law must be nocom, single or multi, got '" + cl.get("law") + "'");
+    if (!law) throw io::UsageError("--law must be " + std::string(kLawChoices) + ", got '" + cl.get("law") + "'");
     options.law = *law;
     if (auto n = cl.get_int_optional("agents", 1, 10000)) scenario->agents = static_cast<int>(*n);
     if (auto k = cl.get_int_optional("steps", 1, scenario->steps)) scenario->steps = static_cast<int>(*k);

@@ -325,7 +325,8 @@ class WorldSession {
 
   void judge(StepState& s, const Control& c, int k) {
     if (c.step != static_cast<std::uint32_t>(k)) {
-      if (c.step + 1 != static_cast<std::uint32_t>(k)) reject(c, "a control for step " + std::to_string(c.step));
+      // 64-bit: a control for step 2^32 - 1 must not wrap to "the last step" (a late repeat).
+      if (c.step + 1ull != static_cast<std::uint64_t>(k)) reject(c, "a control for step " + std::to_string(c.step));
       return;  // step k − 1: a repeat from an agent still waiting for its body
     }
     const int i = s.index_of(c.id);

@@ -28,7 +28,9 @@ enum class Offer {
 
 class NeighbourInbox {
  public:
-  explicit NeighbourInbox(std::int32_t self_id) : self_(self_id) {}
+  // Ids run 0..flock_size - 1: a sender with any other id is invented, and
+  // keeping it would grow the inbox and fill Single-CoM's barrier early.
+  NeighbourInbox(std::int32_t self_id, std::int32_t flock_size) : self_(self_id), flock_size_(flock_size) {}
 
   // The step the agent is working on. Moving forward drops what is older than
   // the new step and keeps what was already received for it.
@@ -42,6 +44,7 @@ class NeighbourInbox {
 
  private:
   std::int32_t self_;
+  std::int32_t flock_size_;
   std::uint32_t step_ = 0;
   std::map<std::int32_t, transport::NeighborState> current_, next_;
 };

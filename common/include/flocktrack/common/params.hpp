@@ -15,6 +15,8 @@ enum class Law { NoCom, SingleCom, MultiCom, Consensus };
 
 std::string_view law_name(Law law);  // "nocom", "single", "multi", "consensus"
 std::optional<Law> parse_law(std::string_view name);
+// For help texts and errors: "nocom, single, multi or consensus".
+inline constexpr std::string_view kLawChoices = "nocom, single, multi or consensus";
 
 // Lattice and σ-norm parameters. Derived σ-values are computed once by
 // FlockParams::make so every host uses the very same doubles.
