@@ -16,6 +16,7 @@
 #include "flocktrack/common/flocking.hpp"
 #include "flocktrack/io/scenario.hpp"
 #include "flocktrack/transport/messages.hpp"
+#include "node_support.hpp"
 
 namespace flocktrack::agent {
 namespace {
@@ -27,20 +28,6 @@ using transport::Control;
 using transport::NeighborState;
 using transport::RunPhase;
 using transport::RunStatus;
-
-Vec to_vec(const transport::Vec3& v) { return Vec(v[0], v[1], v[2]); }
-transport::Vec3 to_vec3(const Vec& v) { return {v.x(), v.y(), v.z()}; }
-
-std::uint64_t random_token() {
-  std::random_device rd;
-  return (static_cast<std::uint64_t>(rd()) << 32) ^ rd() ^ static_cast<std::uint64_t>(getpid());
-}
-
-std::string host_name() {
-  char buf[256] = {0};
-  gethostname(buf, sizeof buf - 1);
-  return buf;
-}
 
 // When a wait has lasted long enough that a missing DDS match, not a lost
 // sample, is the likely cause: after 2 s, then doubling up to 32 s.
