@@ -21,6 +21,8 @@ Vec flocking_terms(const ControlInput& in, const FlockParams& fp, const Gains& g
     consensus += pair.rho * (nb.p - pi);
   }
   Vec u = g.c1_alpha * gradient + g.c2_alpha * consensus;
+  detail::add_repulsion(u, qi, fp.repulsion, in.neighbours.size(),
+                        [&](std::size_t k) -> const AgentState& { return in.neighbours[k]; });
   detail::add_beta_terms(u, qi, pi, in.obstacles, fp, g);  // f^β, eq. (5)
   return u;
 }

@@ -40,13 +40,15 @@ void compute_controls(const FlockModel& model, std::span<const AgentState> agent
   const CentreOfMass flock_com = model.law == Law::SingleCom ? flock_centre_of_mass(agents) : CentreOfMass{};
   for (std::size_t i = 0; i < n; ++i) {
     const AgentState& self = agents[i];
+    const auto list = neighbours.of(static_cast<int>(i));
+    const auto neighbour = [&](std::size_t k) -> const AgentState& { return agents[list[k]]; };
     Vec ui = g.c1_alpha * scratch[i].q + g.c2_alpha * scratch[i].p;
+    // Repulsion per agent in ascending neighbour order, as control() adds it
+    // (not per pair like f^α: its sum must have control()'s bits).
+    detail::add_repulsion(ui, self.q, fp.repulsion, list.size(), neighbour);
     detail::add_beta_terms(ui, self.q, self.p, model.obstacles, fp, g);
     CentreOfMass com = model.law == Law::Consensus ? com_estimates[i] : flock_com;
-    if (model.law == Law::MultiCom) {
-      const auto list = neighbours.of(static_cast<int>(i));
-      com = detail::local_com(self, list.size(), [&](std::size_t k) -> const AgentState& { return agents[list[k]]; });
-    }
+    if (model.law == Law::MultiCom) com = detail::local_com(self, list.size(), neighbour);
     detail::add_tracking_terms(ui, model.law, self, target, com, g);
     u[i] = ui;
   }

@@ -11,6 +11,7 @@
 #include "flocktrack/common/beta_agent.hpp"
 #include "flocktrack/common/control_law.hpp"
 #include "flocktrack/common/flocking.hpp"
+#include "flocktrack/common/repulsion.hpp"
 
 namespace flocktrack::detail {
 
@@ -28,6 +29,18 @@ inline AlphaPair alpha_pair(const Vec& diff, const FlockParams& fp) {
   const double z = (s - 1.0) / fp.epsilon;
   const double rho = bump(z / fp.r_alpha, fp.h_alpha);
   return {rho, (rho * phi(z - fp.d_alpha, fp)) * (diff / s)};
+}
+
+// u += Σ_j f_ij, the opt-in repulsion (repulsion.hpp), over the `count`
+// α-neighbours in ascending id order (neighbour(k) is the k-th). Only
+// α-neighbours: the scenario keeps D <= d < r. Off, it adds nothing at all,
+// so the paper's runs keep their bits.
+template <class NeighbourAt>
+void add_repulsion(Vec& u, const Vec& qi, const Repulsion& rep, std::size_t count, NeighbourAt neighbour) {
+  if (!rep.enabled()) return;
+  Vec sum = Vec::Zero();
+  for (std::size_t k = 0; k < count; ++k) sum += repulsion_term(neighbour(k).q - qi, rep);
+  u += sum;
 }
 
 // u += f^β, eq. (5): one β-agent per obstacle within r'.

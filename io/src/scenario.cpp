@@ -235,6 +235,15 @@ Scenario parse_scenario(const std::string& text, const std::filesystem::path& ba
   const double r_prime = REQ(s, "", r_prime);
   require(r_prime > 0, "r_prime must be > 0, got " + num(r_prime));
   out.params = FlockParams::make(epsilon, a, b, d, r, h_alpha, h_beta, r_prime);
+  if (s.has_repulsion()) {
+    const auto& R = s.repulsion();
+    const double distance = REQ(R, "repulsion.", distance), gain = REQ(R, "repulsion.", gain);
+    // D <= d < r: it acts on α-neighbours only, and never fights the lattice.
+    require(distance > 0 && distance <= d, "repulsion.distance must be > 0 and <= lattice.d (" + num(d) +
+                                               "), got " + num(distance));
+    require(gain > 0, "repulsion.gain must be > 0 (omit repulsion to turn it off), got " + num(gain));
+    out.params.repulsion = Repulsion{distance, gain};
+  }
 
   if (!s.has_gains()) fail("gains is required");
   const auto& G = s.gains();

@@ -12,6 +12,7 @@ add_executable(common_unit_tests
   com_consensus_test.cpp
   theorem1_3d_test.cpp
   age_histogram_test.cpp
+  repulsion_test.cpp
 )
 target_link_libraries(common_unit_tests PRIVATE flocktrack::common GTest::gtest_main flocktrack::options)
 gtest_discover_tests(common_unit_tests PROPERTIES LABELS "unit" DISCOVERY_TIMEOUT 60)

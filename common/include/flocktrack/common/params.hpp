@@ -5,6 +5,7 @@
 #include <string>
 #include <string_view>
 
+#include "flocktrack/common/repulsion.hpp"
 #include "flocktrack/common/vec.hpp"
 
 namespace flocktrack {
@@ -29,6 +30,9 @@ struct FlockParams {
   double h_alpha = 0.2;  // bump for φ_α and a_ij
   double h_beta = 0.9;   // bump for φ_β and b_ik
   double r_prime = 10.8; // β neighbourhood range r'
+  // Opt-in short-range barrier added to the α-term (repulsion.hpp); off in
+  // the paper's model. Set after make(), by the scenario's `repulsion`.
+  Repulsion repulsion;
 
   // derived
   double r_alpha = 0.0;  // ||r||_σ
