@@ -7,6 +7,7 @@ add_library(flocktrack_world
   src/agent_liveness.cpp
   src/world_node.cpp
   src/realtime_world.cpp
+  src/target_feed.cpp
 )
 add_library(flocktrack::world ALIAS flocktrack_world)
 target_include_directories(flocktrack_world PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

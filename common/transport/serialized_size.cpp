@@ -61,4 +61,6 @@ std::uint64_t serialized_size(const Control&) {
   return s.total();
 }
 
+std::uint64_t serialized_size(const TargetSample&) { return CdrSize().prim(8).prim(4).doubles(1 + 2 * 3).total(); }
+
 }  // namespace flocktrack::transport

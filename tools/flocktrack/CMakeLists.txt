@@ -7,6 +7,7 @@ add_executable(flocktrack
   process_memory.cpp
   report_command.cpp
   record_command.cpp
+  target_command.cpp
 )
 target_link_libraries(flocktrack PRIVATE flocktrack::world flocktrack::agent flocktrack::io flocktrack::transport_select flocktrack::options)
 target_compile_definitions(flocktrack PRIVATE

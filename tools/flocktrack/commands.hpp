@@ -8,5 +8,6 @@ int sim_command(int argc, const char* const* argv);
 int run_command(int argc, const char* const* argv, const char* self_path);
 int report_command(int argc, const char* const* argv, const char* self_path);
 int record_command(int argc, const char* const* argv);
+int target_command(int argc, const char* const* argv);
 
 }  // namespace flocktrack::cli

@@ -19,7 +19,8 @@ const char* kUsage =
     "  sim      run a scenario in the in-process reference engine\n"
     "  run      run a scenario as a world process and one process per agent over DDS\n"
     "  report   draw the figures of one or more run folders\n"
-    "  record   check a run record (record.pb) and print a summary\n\n"
+    "  record   check a run record (record.pb) and print a summary\n"
+    "  target   publish a target motion on DDS for a world run with --target-from-topic\n\n"
     "`flocktrack <command> --help` describes each command's options.\n";
 
 }  // namespace
@@ -34,6 +35,7 @@ int main(int argc, char** argv) {
   if (command == "run") return flocktrack::cli::run_command(argc - 2, argv + 2, argv[0]);
   if (command == "report") return flocktrack::cli::report_command(argc - 2, argv + 2, argv[0]);
   if (command == "record") return flocktrack::cli::record_command(argc - 2, argv + 2);
+  if (command == "target") return flocktrack::cli::target_command(argc - 2, argv + 2);
   std::cerr << "flocktrack: unknown command '" << command << "'\n\n" << kUsage;
   return 2;
 }

@@ -38,6 +38,10 @@ int main(int argc, char** argv) {
                               "wall clock, holding each agent's newest control", "lockstep")
       .option("control-hz", "H", "realtime: bodies (and so controls) per simulated second; 1/dt must be a multiple", "50")
       .option("time-scale", "S", "realtime: simulated seconds per wall second (0.1: ten times slower)", "1")
+      .flag("target-from-topic", "lockstep: take the target's state from the ft_target topic (written by another "
+                                 "program, e.g. `flocktrack target`) instead of the scenario's motion")
+      .option("target-timeout", "SECONDS", "--target-from-topic: end the run when a step's target sample has not "
+                                           "come for this long", "10")
       .flag("progress", "print 'progress <step> <steps> <alive>' lines on stdout")
       .option("log-level", "LEVEL", "trace, debug, info, warn, error", "info");
   std::unique_ptr<io::Scenario> scenario;
@@ -76,6 +80,13 @@ int main(int argc, char** argv) {
     if (mode != "lockstep" && mode != "realtime")
       throw io::UsageError("--mode must be lockstep or realtime, got '" + mode + "'");
     realtime_mode = mode == "realtime";
+    options.target_from_topic = cl.flag_set("target-from-topic");
+    if (options.target_from_topic && realtime_mode)
+      throw io::UsageError("--target-from-topic works in --mode lockstep only");
+    const double target_timeout = cl.get_double("target-timeout");
+    if (!(target_timeout > 0.0 && target_timeout <= 86400.0))
+      throw io::UsageError("--target-timeout must be > 0 and <= 86400 seconds, got " + cl.get("target-timeout"));
+    options.target_timeout = std::chrono::milliseconds(static_cast<long long>(target_timeout * 1000));
     realtime.control_hz = cl.get_double("control-hz");
     realtime.time_scale = cl.get_double("time-scale");
     if (!(realtime.time_scale > 0.0 && realtime.time_scale <= 1000.0))

@@ -16,6 +16,7 @@
 #include "flocktrack/world/control_check.hpp"
 #include "flocktrack/world/load_accounting.hpp"
 #include "flocktrack/world/simulation.hpp"
+#include "flocktrack/world/target_feed.hpp"
 
 namespace flocktrack::world {
 namespace {
@@ -99,6 +100,7 @@ class WorldSession {
     assignment_writer_ = p_.create_writer<transport::Assignment>();
     join_reader_ = p_.create_reader<transport::JoinRequest>();
     control_reader_ = p_.create_reader<Control>();
+    if (options_.target_from_topic) feed_.emplace(p_, run_id_, scenario_.dimensions, scenario_.dt);
     config_writer_->write({run_id_, scenario_.text, std::string(law_name(options_.law)), n_});
     heartbeat(0, true);
   }
@@ -158,12 +160,13 @@ class WorldSession {
       spdlog::error("world: {}", reason_);
       return Outcome::Ended;
     }
+    if (await_target(0) == Outcome::Ended) return Outcome::Ended;
     io::RecorderOptions rec;
     rec.source = "world";
     rec.dds = options_.dds;
     rec.snapshot_every = options_.snapshot_every;
     recorder_.emplace(options_.out, scenario_, options_.law, rec);
-    recorder_->record_initial(sim_->agents(), sim_->metrics());
+    recorder_->record_initial(sim_->agents(), metrics_now());
     load_.emplace(options_.out);
     return Outcome::Continue;
   }
@@ -173,7 +176,7 @@ class WorldSession {
   Outcome step() {
     const int k = sim_->step_index();
     const auto step_start = Clock::now();
-    const TargetState target = sim_->target_now();
+    const TargetState target = feed_ ? *feed_->at(k) : sim_->target_now();
     StepState s;
     s.agents.assign(sim_->agents().begin(), sim_->agents().end());
     s.truth = step_truth(sim_->model(), s.agents, sim_->neighbours(), target, sim_->com_estimates());
@@ -191,6 +194,7 @@ class WorldSession {
     }
 
     if (collect(s, target, k) == Outcome::Ended) return Outcome::Ended;
+    if (await_target(k + 1) == Outcome::Ended) return Outcome::Ended;  // the metrics of step k + 1 need it
 
     // Recall against ground truth, load, drops.
     int misses = 0;
@@ -240,8 +244,9 @@ class WorldSession {
     extras.step_wall_s = seconds_since(step_start);
     if (k == 0) first_step_s_ = extras.step_wall_s;
     else step_time_.record(Clock::now() - step_start);
-    recorder_->record_step(sim_->step_index(), sim_->time(), sim_->metrics(),
-                           scenario_.target->position(sim_->time()), sim_->agents(), extras);
+    recorder_->record_step(sim_->step_index(), sim_->time(), metrics_now(),
+                           feed_ ? feed_->at(sim_->step_index())->q : scenario_.target->position(sim_->time()),
+                           sim_->agents(), extras);
     print_line("progress " + std::to_string(sim_->step_index()) + " " + std::to_string(scenario_.steps) + " " +
                std::to_string(sim_->agents().size()));
     return Outcome::Continue;
@@ -309,6 +314,45 @@ class WorldSession {
                          static_cast<std::uint64_t>(waiting));
     }
     return Outcome::Continue;
+  }
+
+  // ---- the target from outside (--target-from-topic) -------------------------------
+
+  // Waits for the target sample of step k (at once without a feed). Slow is
+  // waited for; silent for --target-timeout ends the run.
+  Outcome await_target(int k) {
+    if (!feed_) return Outcome::Continue;
+    const auto start = Clock::now();
+    bool told = false;
+    for (;;) {
+      if (housekeeping(k) == Outcome::Ended) return Outcome::Ended;
+      try {
+        feed_->poll();
+      } catch (const BadTargetSample& e) {
+        reason_ = e.what();
+        spdlog::error("world: {}", reason_);
+        return Outcome::Ended;
+      }
+      if (feed_->at(k)) {
+        feed_->forget_before(k);
+        return Outcome::Continue;
+      }
+      if (!told) heartbeat(k, true);  // the source paces itself by our status step
+      told = true;
+      if (Clock::now() - start >= options_.target_timeout) {
+        reason_ = "no target sample for step " + std::to_string(k) + " within " +
+                  std::to_string(options_.target_timeout.count()) +
+                  " ms (--target-timeout): the target source on ft_target is silent or gone";
+        spdlog::error("world: {}", reason_);
+        return Outcome::Ended;
+      }
+      p_.wait_for_data(milliseconds(20));
+    }
+  }
+
+  FlockMetrics metrics_now() const {
+    if (!feed_) return sim_->metrics();
+    return measure_flock(sim_->agents(), sim_->neighbours(), sim_->model().obstacles, feed_->at(sim_->step_index())->q);
   }
 
   // A step that takes long says whom it waits for: slow is allowed, silent is not.
@@ -486,6 +530,7 @@ class WorldSession {
   std::optional<Simulation> sim_;
   std::optional<io::RunRecorder> recorder_;
   std::optional<LoadAccounting> load_;
+  std::optional<TargetFeed> feed_;
   transport::CountersSnapshot world_counters_;
 
   Clock::time_point run_start_, stepping_start_, next_heartbeat_;

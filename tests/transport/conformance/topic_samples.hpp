@@ -26,6 +26,7 @@ void for_each_topic(F&& f) {
   f.template operator()<ft::Body>();
   f.template operator()<ft::NeighborState>();
   f.template operator()<ft::Control>();
+  f.template operator()<ft::TargetSample>();
 }
 
 template <class T>
@@ -80,6 +81,11 @@ inline ft::Control sample(std::uint64_t key, std::uint32_t seq) {
   return c;
 }
 
+template <>
+inline ft::TargetSample sample(std::uint64_t key, std::uint32_t seq) {
+  return {key, seq, 0.02 * seq, {double(key), double(seq), 0}, {0, 0, 0}};
+}
+
 // (key, seq) of a sample built by sample().
 inline std::pair<std::uint64_t, std::uint32_t> key_seq(const ft::JoinRequest& m) {
   return {m.token, static_cast<std::uint32_t>(m.pid)};
@@ -100,6 +106,7 @@ inline std::pair<std::uint64_t, std::uint32_t> key_seq(const ft::NeighborState& 
 inline std::pair<std::uint64_t, std::uint32_t> key_seq(const ft::Control& m) {
   return {static_cast<std::uint64_t>(m.id), m.step};
 }
+inline std::pair<std::uint64_t, std::uint32_t> key_seq(const ft::TargetSample& m) { return {m.run_id, m.step}; }
 
 template <class T>
 std::vector<std::pair<std::uint64_t, std::uint32_t>> key_seqs(const std::vector<T>& samples) {
@@ -140,6 +147,9 @@ inline bool equal(const ft::Control& a, const ft::Control& b) {
          x.tx_bytes == y.tx_bytes && x.discovery_events == y.discovery_events &&
          x.rejected_samples == y.rejected_samples;
 }
+inline bool equal(const ft::TargetSample& a, const ft::TargetSample& b) {
+  return a.run_id == b.run_id && a.step == b.step && same(a.t, b.t) && same(a.q, b.q) && same(a.p, b.p);
+}
 
 // A sample of each type with every field set to a value that tells a wrong
 // mapping apart: extremes, signs, -0.0, subnormals, non-ASCII and long strings.
@@ -174,6 +184,10 @@ inline ft::NeighborState rich_sample() {
 template <>
 inline ft::Control rich_sample() {
   return {12, 345, {-0.001, 0.002, 1.0 / 3}, 8, 0x9E3779B97F4A7C15ull, {11, 9, 0xFFFFFFFFFFull, 4, 1ull << 40, 2, 3}};
+}
+template <>
+inline ft::TargetSample rich_sample() {
+  return {0x0123456789ABCDEFull, 4294967295u, -0.0, {310.5, -1e-320, 45}, {-35.0 / 3, 1.7976931348623157e308, -0.0}};
 }
 
 }  // namespace flocktrack::testing

@@ -211,6 +211,28 @@ struct Mapping<Topic::Control> {
   }
 };
 
+template <>
+struct Mapping<Topic::Target> {
+  using Msg = TargetSample;
+  using C = flocktrack_idl_TargetSample;
+  static constexpr bool has_strings = false;
+  static const dds_topic_descriptor_t& desc() { return flocktrack_idl_TargetSample_desc; }
+  static void to_c(const Msg& m, C& c) {
+    c.run_id = m.run_id;
+    c.step = m.step;
+    c.t = m.t;
+    put(m.q, c.q);
+    put(m.p, c.p);
+  }
+  static void from_c(const C& c, Msg& m) {
+    m.run_id = c.run_id;
+    m.step = c.step;
+    m.t = c.t;
+    get(c.q, m.q);
+    get(c.p, m.p);
+  }
+};
+
 const dds_topic_descriptor_t& descriptor(Topic t) {
   switch (t) {
     case Topic::Join: return Mapping<Topic::Join>::desc();
@@ -220,6 +242,7 @@ const dds_topic_descriptor_t& descriptor(Topic t) {
     case Topic::Body: return Mapping<Topic::Body>::desc();
     case Topic::State: return Mapping<Topic::State>::desc();
     case Topic::Control: return Mapping<Topic::Control>::desc();
+    case Topic::Target: return Mapping<Topic::Target>::desc();
   }
   throw std::out_of_range("cyclonedds: unknown topic " + std::to_string(static_cast<int>(t)));
 }
@@ -644,6 +667,7 @@ std::unique_ptr<Base> make_endpoint(Topic topic, CycloneParticipant& p, const st
     case Topic::Body: return std::make_unique<Endpoint<Topic::Body>>(p, name, partitions);
     case Topic::State: return std::make_unique<Endpoint<Topic::State>>(p, name, partitions);
     case Topic::Control: return std::make_unique<Endpoint<Topic::Control>>(p, name, partitions);
+    case Topic::Target: return std::make_unique<Endpoint<Topic::Target>>(p, name, partitions);
   }
   throw std::out_of_range("cyclonedds: unknown topic " + std::to_string(static_cast<int>(topic)));
 }

@@ -375,6 +375,7 @@ std::unique_ptr<Base> make_endpoint(Topic topic, const std::shared_ptr<Core>& co
     case Topic::Body: return std::make_unique<E<Topic::Body>>(core, name, partitions);
     case Topic::State: return std::make_unique<E<Topic::State>>(core, name, partitions);
     case Topic::Control: return std::make_unique<E<Topic::Control>>(core, name, partitions);
+    case Topic::Target: return std::make_unique<E<Topic::Target>>(core, name, partitions);
   }
   throw std::invalid_argument("fastdds: unknown topic " + std::to_string(static_cast<int>(topic)));
 }

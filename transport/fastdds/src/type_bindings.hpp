@@ -28,6 +28,7 @@ FLOCKTRACK_BIND(Status, RunStatus, RunStatus)
 FLOCKTRACK_BIND(Body, Body, Body)
 FLOCKTRACK_BIND(State, NeighborState, NeighborState)
 FLOCKTRACK_BIND(Control, Control, Control)
+FLOCKTRACK_BIND(Target, TargetSample, TargetSample)
 #undef FLOCKTRACK_BIND
 
 // ---- neutral -> generated ----------------------------------------------------
@@ -89,6 +90,14 @@ inline void to_dds(const Control& m, gen::Control& d) {
   l.rejected_samples(m.load.rejected_samples);
 }
 
+inline void to_dds(const TargetSample& m, gen::TargetSample& d) {
+  d.run_id(m.run_id);
+  d.step(m.step);
+  d.t(m.t);
+  d.q(m.q);
+  d.p(m.p);
+}
+
 // ---- generated -> neutral ----------------------------------------------------
 
 inline void from_dds(const gen::JoinRequest& d, JoinRequest& m) {
@@ -146,6 +155,14 @@ inline void from_dds(const gen::Control& d, Control& m) {
   m.load.tx_bytes = l.tx_bytes();
   m.load.discovery_events = l.discovery_events();
   m.load.rejected_samples = l.rejected_samples();
+}
+
+inline void from_dds(const gen::TargetSample& d, TargetSample& m) {
+  m.run_id = d.run_id();
+  m.step = d.step();
+  m.t = d.t();
+  m.q = d.q();
+  m.p = d.p();
 }
 
 }  // namespace flocktrack::transport::fastdds_impl

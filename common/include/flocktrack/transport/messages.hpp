@@ -92,4 +92,16 @@ struct Control {
   StepLoad load;
 };
 
+// external target source -> world: the target's state at `step` (t = step·dt),
+// for a world that takes its target from the topic (--target-from-topic)
+// instead of the scenario's motion. run_id is the RunStatus's: a sample
+// stamped for another run is ignored.
+struct TargetSample {
+  std::uint64_t run_id = 0;
+  std::uint32_t step = 0;
+  double t = 0.0;
+  Vec3 q{};
+  Vec3 p{};
+};
+
 }  // namespace flocktrack::transport

@@ -17,5 +17,6 @@ std::uint64_t serialized_size(const RunStatus& m);
 std::uint64_t serialized_size(const Body& m);
 std::uint64_t serialized_size(const NeighborState& m);
 std::uint64_t serialized_size(const Control& m);
+std::uint64_t serialized_size(const TargetSample& m);
 
 }  // namespace flocktrack::transport

@@ -11,8 +11,8 @@
 
 namespace flocktrack::transport {
 
-enum class Topic : std::uint8_t { Join, Assignment, Config, Status, Body, State, Control };
-inline constexpr int kTopicCount = 7;
+enum class Topic : std::uint8_t { Join, Assignment, Config, Status, Body, State, Control, Target };
+inline constexpr int kTopicCount = 8;
 
 struct TopicQos {
   bool reliable = true;
@@ -53,6 +53,11 @@ FLOCKTRACK_TOPIC(RunStatus,     Status,     "ft_status",     true,  true,   1,  
 FLOCKTRACK_TOPIC(Body,          Body,       "ft_body",       false, false,  2,    true)   // key: id
 FLOCKTRACK_TOPIC(NeighborState, State,      "ft_state",      false, false,  2,    true)   // key: id
 FLOCKTRACK_TOPIC(Control,       Control,    "ft_control",    false, false,  4,    true)   // key: id
+// An external target source writes ahead of the world by at most 32 steps
+// (it reads the world's RunStatus step), so a reliable, transient-local
+// history of 64 holds every sample the world has not taken yet, also for a
+// world reader that matched after the write.
+FLOCKTRACK_TOPIC(TargetSample,  Target,     "ft_target",     true,  true,   64,   false)
 #undef FLOCKTRACK_TOPIC
 
 std::string_view topic_name(Topic topic);

@@ -52,6 +52,11 @@ struct WorldOptions {
   // Print "joined <count> <n> <id> <pid>" and "progress <step> <steps> <alive>"
   // lines on stdout for the launcher.
   bool progress_lines = false;
+  // Take the target's state from the ft_target topic (target_feed.hpp)
+  // instead of the scenario's motion; end the run when the sample a step
+  // needs has not come for target_timeout.
+  bool target_from_topic = false;
+  std::chrono::milliseconds target_timeout{10000};
 };
 
 class WorldNode {
