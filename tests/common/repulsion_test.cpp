@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 #include <vector>
 
 #include "flocktrack/common/flock.hpp"
@@ -181,6 +182,46 @@ TEST(Repulsion, TwoAgentsStayFartherThanTheGuaranteedSeparation) {
         EXPECT_LT(closest, kRep.distance);
       }
     }
+}
+
+// The discrete-time one-step bound on the engine's integrator at sine's dt:
+// random pairs (any distance inside D, any velocities, any other terms within
+// A) end one step farther apart than one_step_separation, and the worst case
+// (s = s*, closing at v_c, both pushed inwards by A) meets it.
+TEST(Repulsion, OneStepOfTheIntegratorKeepsTheDiscreteBound) {
+  const Repulsion rep{3.0, 3000.0};
+  const double dt = 0.002, speed = 40.0, a = 5000.0;
+  std::mt19937_64 rng(15);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0), fraction(1e-3, 1.0);
+  const auto random_vector = [&](double bound) {
+    Vec v(unit(rng), unit(rng), 0.0);
+    return v.norm() > 1.0 ? Vec(v / v.norm() * bound) : Vec(v * bound);
+  };
+  double smallest_margin = 1e9;
+  for (int trial = 0; trial < 20000; ++trial) {
+    AgentState i{0, random_vector(10.0), random_vector(speed)};
+    AgentState j{1, i.q + random_vector(1.0).normalized() * (rep.distance * fraction(rng)), random_vector(speed)};
+    const Vec x = j.q - i.q;
+    const double closing = std::max(0.0, -x.normalized().dot(j.p - i.p));
+    const Vec f = repulsion_term(x, rep);
+    integrate(i, f + random_vector(a), dt);
+    integrate(j, -f + random_vector(a), dt);
+    const double margin = (j.q - i.q).norm() - one_step_separation(rep, dt, closing, a);
+    ASSERT_GE(margin, -1e-12) << "trial " << trial << " from s = " << x.norm();
+    smallest_margin = std::min(smallest_margin, margin);
+  }
+  EXPECT_GT(one_step_separation(rep, dt, speed, a), 0.9);  // 1.5·0.756 − 0.064 − 0.08 = 0.99 m
+  // the worst case meets the bound
+  const double s_star = std::cbrt(4.0 * rep.gain * 9.0 * dt * dt);
+  AgentState i{0, Vec::Zero(), Vec(speed / 2, 0, 0)}, j{1, Vec(s_star, 0, 0), Vec(-speed / 2, 0, 0)};
+  const Vec f = repulsion_term(j.q - i.q, rep);
+  integrate(i, f + Vec(a, 0, 0), dt);
+  integrate(j, -f - Vec(a, 0, 0), dt);
+  EXPECT_NEAR((j.q - i.q).norm(), one_step_separation(rep, dt, speed, a), 1e-12);
+  // a weak barrier guarantees little; one so stiff that s* ≥ D (c ≥ D/(4dt²))
+  // guarantees what a pair starting at D without it would keep
+  EXPECT_LT(one_step_separation(Repulsion{3.0, 1.0}, dt, speed, a), 0.0);
+  EXPECT_NEAR(one_step_separation(Repulsion{3.0, 2e5}, dt, speed, a), 3.0 - 2 * a * dt * dt - speed * dt, 1e-12);
 }
 
 }  // namespace

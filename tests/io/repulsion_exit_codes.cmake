@@ -4,7 +4,7 @@
 file(REMOVE_RECURSE ${WORK})
 file(MAKE_DIRECTORY ${WORK})
 file(READ ${SCENARIO} good)
-set(block "repulsion { distance: 3 gain: 1000 }")
+set(block "repulsion { distance: 3 gain: 3000 }")
 string(FIND "${good}" "${block}" at)
 if(at EQUAL -1)
   message(FATAL_ERROR "'${block}' not in ${SCENARIO}")

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <iostream>
 #include <limits>
 #include <vector>
 
@@ -14,6 +15,7 @@
 #include "flocktrack/common/flock_metrics.hpp"
 #include "flocktrack/common/initial_state.hpp"
 #include "flocktrack/common/neighbour_grid.hpp"
+#include "flocktrack/common/repulsion.hpp"
 #include "flocktrack/io/scenario.hpp"
 #include "test_files.hpp"
 
@@ -32,7 +34,7 @@ std::string error_of(const std::string& text) {
   return "";
 }
 
-const std::string kBlock = "repulsion { distance: 3 gain: 1000 }";
+const std::string kBlock = "repulsion { distance: 3 gain: 3000 }";
 
 std::string with_repulsion(const std::string& block) {
   return replaced(read_text(scenario_path("sine_repulsion")), kBlock, block);
@@ -42,10 +44,10 @@ TEST(ScenarioRepulsion, Parses) {
   const Scenario s = load_scenario_file(scenario_path("sine_repulsion"));
   EXPECT_TRUE(s.params.repulsion.enabled());
   EXPECT_EQ(s.params.repulsion.distance, 3.0);
-  EXPECT_EQ(s.params.repulsion.gain, 1000.0);
+  EXPECT_EQ(s.params.repulsion.gain, 3000.0);
   const Scenario c = load_scenario_file(scenario_path("circle_repulsion"));
   EXPECT_EQ(c.params.repulsion.distance, 3.0);
-  EXPECT_EQ(c.params.repulsion.gain, 1000.0);
+  EXPECT_EQ(c.params.repulsion.gain, 3000.0);
   // the rest is the paper's scenario, value for value
   const Scenario paper = load_scenario_file(scenario_path("sine"));
   EXPECT_EQ(s.params.d_alpha, paper.params.d_alpha);
@@ -96,6 +98,9 @@ TEST(ScenarioRepulsion, BadValuesNameTheField) {
 struct RunResult {
   double min_pair_dist = std::numeric_limits<double>::infinity();
   double min_pair_dist_after_1s = std::numeric_limits<double>::infinity();
+  // after 1 s, over pairs closer than D: the largest closing speed, and the
+  // largest norm of the rest of either agent's control (u without repulsion)
+  double max_closing_speed = 0.0, max_other_accel = 0.0;
 };
 
 // The engine's loop (world::Simulation::step, which io may not link):
@@ -107,6 +112,10 @@ RunResult run(const Scenario& s, Law law) {
   NeighbourLists lists;
   std::vector<Vec> u;
   std::vector<AgentState> scratch;
+  FlockModel without = model;
+  without.params.repulsion = Repulsion{};
+  std::vector<Vec> u_without;
+  const Repulsion& rep = model.params.repulsion;
   RunResult result;
   const int one_second = static_cast<int>(std::lround(1.0 / s.dt));
   for (int k = 0; k <= s.steps; ++k) {
@@ -117,24 +126,41 @@ RunResult run(const Scenario& s, Law law) {
     if (k == s.steps) break;
     const TargetState mt = target::state_at(*s.target, k * s.dt, s.dt);
     compute_controls(model, agents, lists, mt, u, scratch);
+    if (rep.enabled() && k >= one_second) {
+      compute_controls(without, agents, lists, mt, u_without, scratch);
+      for (std::size_t i = 0; i < agents.size(); ++i)
+        for (const int j : lists.of(static_cast<int>(i))) {
+          const Vec x = agents[j].q - agents[i].q;
+          if (x.norm() >= rep.distance) continue;
+          result.max_closing_speed = std::max(result.max_closing_speed, -x.normalized().dot(agents[j].p - agents[i].p));
+          result.max_other_accel = std::max(result.max_other_accel, u_without[i].norm());
+        }
+    }
     for (std::size_t i = 0; i < agents.size(); ++i) integrate(agents[i], u[i], s.dt);
   }
   return result;
 }
 
-// The distance the README states for sine_repulsion (D = 3 m, c = 1000):
-// measured, not proven (see repulsion.hpp for what is proven).
+// The distance the README states for the *_repulsion scenarios (D = 3 m,
+// c = 3000): measured, not proven (repulsion.hpp says what is proven).
 constexpr double kStatedSeparation = 1.5;
 
-TEST(ScenarioRepulsion, SineMultiComKeepsPairsApart) {
-  const RunResult on = run(load_scenario_file(scenario_path("sine_repulsion")), Law::MultiCom);
-  const RunResult off = run(load_scenario_file(scenario_path("sine")), Law::MultiCom);
-  EXPECT_GT(on.min_pair_dist_after_1s, kStatedSeparation);
+void expect_pairs_apart(const std::string& name) {
+  const Scenario s = load_scenario_file(scenario_path(name + "_repulsion"));
+  const RunResult on = run(s, Law::MultiCom);
+  const RunResult off = run(load_scenario_file(scenario_path(name)), Law::MultiCom);
+  EXPECT_GT(on.min_pair_dist_after_1s, kStatedSeparation) << name;
   // without it the paper's flock does merge pairs: the test can fail
-  EXPECT_LT(off.min_pair_dist_after_1s, kStatedSeparation);
-  RecordProperty("min_pair_dist_after_1s_on", std::to_string(on.min_pair_dist_after_1s));
-  RecordProperty("min_pair_dist_after_1s_off", std::to_string(off.min_pair_dist_after_1s));
+  EXPECT_LT(off.min_pair_dist_after_1s, kStatedSeparation) << name;
+  // the one-step bound of repulsion.hpp with the measured v_c and A
+  const double bound = one_step_separation(s.params.repulsion, s.dt, on.max_closing_speed, on.max_other_accel);
+  std::cout << name << " multi: min pair dist after 1 s " << on.min_pair_dist_after_1s << " m (off "
+            << off.min_pair_dist_after_1s << " m); inside D: max closing speed " << on.max_closing_speed
+            << " m/s, max other control " << on.max_other_accel << " m/s^2, one-step bound " << bound << " m\n";
 }
+
+TEST(ScenarioRepulsion, SineMultiComKeepsPairsApart) { expect_pairs_apart("sine"); }
+TEST(ScenarioRepulsion, CircleMultiComKeepsPairsApart) { expect_pairs_apart("circle"); }
 
 }  // namespace
 }  // namespace flocktrack::io

@@ -26,16 +26,26 @@
 // so at the closest approach (ṡ = 0): Ψ(s_min) ≤ v0²/4 + A·D =: E, and since
 // Ψ(s) > c(D²/s − 2D):
 //   s_min > D / (2 + E/(c·D))                       (guaranteed_separation)
+// Bound (discrete time, one step of the semi-implicit Euler of flock.hpp,
+// p ← p + u·dt, q ← q + p·dt): with the same x, w and s = ‖x_k‖ < D,
+//   x̂·x_{k+1} = s + (x̂·ẋ_k)dt + 2g(s)dt² + (x̂·w)dt²
+//             ≥ s + 2cD²dt²/s² − 2c·dt² − v_c·dt − 2A·dt²,   v_c = max(0, −x̂·ẋ_k),
+// and s + K/s² (K = 2cD²dt²) is smallest at s* = (2K)^⅓, where it is 1.5·s*. So
+//   ‖x_{k+1}‖ > 1.5·(4cD²dt²)^⅓ − 2(c + A)dt² − v_c·dt      (one_step_separation)
+// whatever s_k in (0, D) was; a pair at s_k ≥ D ends ≥ D − v_c·dt − 2A·dt².
+// This one holds for the integrator the engine runs, at its dt, but again
+// only with A bounding the rest of each agent's control.
 // Not covered, stated honestly: (1) A must bound the *other* agents'
 // repulsion too, which is itself unbounded, so with three or more agents in
-// one another's D this is not a proof; (2) the flock is integrated by
-// semi-implicit Euler at a fixed dt, not in continuous time: the argument
-// needs the step to resolve the barrier (closing speed·dt ≪ s and
-// g'(s)·dt² ≪ 1 where the pair gets); a pair can overshoot, or jump past
-// each other, between two samples. What the discrete runs achieve is
-// measured (README, "The collision the model allows").
+// one another's D neither bound is a proof; (2) the continuous-time bound
+// is not the engine's (fixed dt): a pair can overshoot between two samples,
+// which the one-step bound accounts for; (3) a pair that *starts* deep
+// inside D is thrown apart by the barrier's stored energy Ψ(s_0) (huge for
+// small s_0; in one step by 2g(s_0)dt, larger still). What the discrete
+// runs achieve is measured (README, "The collision the model allows").
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 
 #include "flocktrack/common/vec.hpp"
@@ -80,6 +90,17 @@ inline double repulsion_potential(double s, const Repulsion& rep) {
 inline double guaranteed_separation(const Repulsion& rep, double closing_speed, double other_accel_bound) {
   const double e = closing_speed * closing_speed / 4.0 + other_accel_bound * rep.distance;
   return rep.distance / (2.0 + e / (rep.gain * rep.distance));
+}
+
+// The discrete-time one-step bound above: after one step of length dt from
+// any distance, a pair closing at v_c (m/s) with every other term of each
+// agent's control bounded by A (m/s²) is farther apart than this (it may be
+// <= 0 for a coarse dt: no guarantee then).
+inline double one_step_separation(const Repulsion& rep, double dt, double closing_speed, double other_accel_bound) {
+  const double d = rep.distance, c = rep.gain;
+  const double s_star = std::min(std::cbrt(4.0 * c * d * d * dt * dt), d);
+  const double at_s_star = s_star + 2.0 * c * d * d * dt * dt / (s_star * s_star);  // s + K/s²
+  return at_s_star - 2.0 * (c + other_accel_bound) * dt * dt - closing_speed * dt;
 }
 
 }  // namespace flocktrack
