@@ -31,8 +31,8 @@
 //   x̂·x_{k+1} = s + (x̂·ẋ_k)dt + 2g(s)dt² + (x̂·w)dt²
 //             ≥ s + 2cD²dt²/s² − 2c·dt² − v_c·dt − 2A·dt²,   v_c = max(0, −x̂·ẋ_k),
 // and s + K/s² (K = 2cD²dt²) is smallest at s* = (2K)^⅓, where it is 1.5·s*. So
-//   ‖x_{k+1}‖ > 1.5·(4cD²dt²)^⅓ − 2(c + A)dt² − v_c·dt      (one_step_separation)
-// whatever s_k in (0, D) was; a pair at s_k ≥ D ends ≥ D − v_c·dt − 2A·dt².
+//   ‖x_{k+1}‖ ≥ 1.5·(4cD²dt²)^⅓ − 2(c + A)dt² − v_c·dt      (one_step_separation)
+// whatever s_k in (0, D) was (the worst case meets it); a pair at s_k ≥ D ends ≥ D − v_c·dt − 2A·dt².
 // This one holds for the integrator the engine runs, at its dt, but again
 // only with A bounding the rest of each agent's control.
 // Not covered, stated honestly: (1) A must bound the *other* agents'
@@ -40,8 +40,8 @@
 // one another's D neither bound is a proof; (2) the continuous-time bound
 // is not the engine's (fixed dt): a pair can overshoot between two samples,
 // which the one-step bound accounts for; (3) a pair that *starts* deep
-// inside D is thrown apart by the barrier's stored energy Ψ(s_0) (huge for
-// small s_0; in one step by 2g(s_0)dt, larger still). What the discrete
+// inside D is thrown apart by the barrier's stored energy Ψ(s_0), huge for
+// small s_0, and the integrator's first kick 2g(s_0)·dt is larger still. What the discrete
 // runs achieve is measured (README, "The collision the model allows").
 #pragma once
 
@@ -94,8 +94,8 @@ inline double guaranteed_separation(const Repulsion& rep, double closing_speed, 
 
 // The discrete-time one-step bound above: after one step of length dt from
 // any distance, a pair closing at v_c (m/s) with every other term of each
-// agent's control bounded by A (m/s²) is farther apart than this (it may be
-// <= 0 for a coarse dt: no guarantee then).
+// agent's control bounded by A (m/s²) is at least this far apart (it may be
+// <= 0 for a weak barrier or a coarse dt: no guarantee then).
 inline double one_step_separation(const Repulsion& rep, double dt, double closing_speed, double other_accel_bound) {
   const double d = rep.distance, c = rep.gain;
   const double s_star = std::min(std::cbrt(4.0 * c * d * d * dt * dt), d);
