@@ -8,10 +8,11 @@ add_executable(world_unit_tests
   control_check_test.cpp
   agent_liveness_test.cpp
   realtime_world_test.cpp
+  target_feed_test.cpp
 )
 target_include_directories(world_unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../io)
-target_link_libraries(world_unit_tests PRIVATE flocktrack::world flocktrack::io flocktrack::proto GTest::gtest_main
-                                               flocktrack::options)
+target_link_libraries(world_unit_tests PRIVATE flocktrack::world flocktrack::io flocktrack::proto flocktrack::inprocess
+                                               GTest::gtest_main flocktrack::options)
 target_compile_definitions(world_unit_tests PRIVATE FLOCKTRACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 if(TARGET flocktrack)
   # sim_cli_test runs the CLI binary; built before the tests run.
