@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <iostream>
 #include <optional>
@@ -96,9 +97,11 @@ std::vector<Sample> csv_samples(const std::string& path, int dimensions, double 
         throw io::UsageError(where + ", column " + header[c] + ": not a finite number");
     }
     const int k = static_cast<int>(out.size());
-    if (std::abs(v[0] - k * dt) > dt / 2)
-      throw io::UsageError(where + ": t must be step * dt = " + std::to_string(k * dt) + " (row " +
-                           std::to_string(k) + " is step " + std::to_string(k) + ", dt " + std::to_string(dt) + ")");
+    if (std::abs(v[0] - k * dt) > dt / 2) {
+      char expected[128];
+      std::snprintf(expected, sizeof expected, "%.17g (row %d is step %d, dt %.17g)", k * dt, k, k, dt);
+      throw io::UsageError(where + ": t must be step * dt = " + expected + ", within dt/2");
+    }
     Sample s;
     s.t = k * dt;  // the world's own clock
     for (int d = 0; d < dimensions; ++d) {
