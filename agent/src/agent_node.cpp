@@ -141,7 +141,6 @@ class Session {
     const auto now = Clock::now();
     if (k > 0) step_time_.record(now - body_at_);
     body_at_ = now;
-    control_sent_ = false;
     return Wait::Ready;
   }
 
@@ -218,7 +217,7 @@ class Session {
     rx_states_ = 0;
     rejected_ = 0;
     control_writer_->write(control_);
-    control_sent_ = true;
+    any_control_ = true;
     restart_repeats();
   }
 
@@ -369,14 +368,17 @@ class Session {
       exchange_->publish(state_);
       if (state_burst_.due(now)) state_burst_.sent(now);
     }
-    if (control_sent_ && (repeat || control_burst_.due(now))) {
+    // The last control, also while step k's is not computed yet (it is then
+    // step k - 1's): the world takes its repeat as a sign that we are alive
+    // and waiting, not gone, and so does not drop us with a silent neighbour.
+    if (any_control_ && (repeat || control_burst_.due(now))) {
       control_writer_->write(control_);
       if (control_burst_.due(now)) control_burst_.sent(now);
     }
   }
 
   Clock::time_point next_repeat() const {
-    return std::min({repeat_.next_due(), state_burst_.next_due(), control_sent_ ? control_burst_.next_due() : Clock::time_point::max()});
+    return std::min({repeat_.next_due(), state_burst_.next_due(), any_control_ ? control_burst_.next_due() : Clock::time_point::max()});
   }
 
   // ---- waiting ------------------------------------------------------------------
@@ -439,7 +441,7 @@ class Session {
   AgentState self_;
   NeighborState state_;
   Control control_;
-  bool control_sent_ = false;
+  bool any_control_ = false;  // control_ holds a control we sent (step k's or, while gathering, k - 1's)
   bool published_ = false;  // a state was published: repeats may be due
   std::uint64_t state_matches_seen_ = 0, control_matches_seen_ = 0;
   std::vector<AgentState> neighbours_, everyone_states_;

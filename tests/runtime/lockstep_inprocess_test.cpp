@@ -266,14 +266,12 @@ TEST(EdgeCases, AgentStoppedMidRunIsDroppedAndTheRunCompletes) {
   stop_agent_mid_run(s, isolated_agent(s));
 }
 
-// Known bug, disabled until world_node.cpp is fixed: a stopped *remote*
-// agent with neighbours takes them with it. They wait for its state, so
-// they are silent too, and drop_the_dead() drops every silent remote agent
-// past --agent-timeout in one pass (this scenario: the victim and its 3
-// neighbours). Local agents are safe (the world watches their processes).
-// (With the fix, check that the stop is still step-aligned: the victim's
-// neighbours use its state.)
-TEST(EdgeCases, DISABLED_StoppedAgentsNeighboursAreNotDropped) {
+// A stopped *remote* agent with neighbours: they wait for its state, so they
+// send no control either, but they repeat their last one, which tells the
+// world they are alive; only the stopped agent is dropped (before the fix
+// drop_the_dead() dropped the victim and its 3 neighbours in one pass).
+// Local agents were always safe (the world watches their processes).
+TEST(EdgeCases, StoppedAgentsNeighboursAreNotDropped) {
   const io::Scenario s = sine(kAgents, kStopSteps);
   stop_agent_mid_run(s, busiest_agent(s, Law::MultiCom));
 }

@@ -52,6 +52,9 @@ struct StepState {
   std::vector<Backoff> resend;
   std::vector<LateMatchResend> late_resend;
   std::vector<std::optional<Clock::time_point>> rejected_since;
+  // When each agent last showed it is alive this step: a repeat of its step
+  // k - 1 control, which an agent still waiting for its neighbours sends.
+  std::vector<Clock::time_point> alive_at;
   std::vector<std::string> drop_reason;  // non-empty: dropped during this step
   int answered = 0, dropped = 0;
 
@@ -184,6 +187,7 @@ class WorldSession {
     s.expected = s.truth.neighbour_count;
     s.control.resize(n);
     s.rejected_since.resize(n);
+    s.alive_at.assign(n, Clock::now());
     s.drop_reason.resize(n);
     const auto first = Backoff::first_repeat(step_time_.get(), options_.repeat_first, options_.repeat_cap);
     s.resend.assign(n, Backoff(first, options_.repeat_cap));
@@ -282,7 +286,7 @@ class WorldSession {
       const auto now = Clock::now();
       bool revised = false;
       if (now >= next_liveness) {
-        revised = drop_the_dead(s, now - step_start);
+        revised = drop_the_dead(s);
         next_liveness = now + kLivenessEvery;
       }
       if (now >= next_report) {
@@ -370,8 +374,11 @@ class WorldSession {
   void judge(StepState& s, const Control& c, int k) {
     if (c.step != static_cast<std::uint32_t>(k)) {
       // 64-bit: a control for step 2^32 - 1 must not wrap to "the last step" (a late repeat).
-      if (c.step + 1ull != static_cast<std::uint64_t>(k)) reject(c, "a control for step " + std::to_string(c.step));
-      return;  // step k − 1: a repeat from an agent still waiting for its body
+      if (c.step + 1ull != static_cast<std::uint64_t>(k)) return reject(c, "a control for step " + std::to_string(c.step));
+      // Step k − 1: a repeat from an agent still waiting for its body or its
+      // neighbours: not an answer, but a sign that it is alive.
+      if (const int i = s.index_of(c.id); i >= 0) s.alive_at[i] = Clock::now();
+      return;
     }
     const int i = s.index_of(c.id);
     if (i < 0) return reject(c, "a control for an id not in the flock");
@@ -400,7 +407,7 @@ class WorldSession {
 
   // Drops agents whose process is gone (or, remote, silent past the deadline,
   // or sending only rejected controls); true when the step's counts changed.
-  bool drop_the_dead(StepState& s, Clock::duration waited) {
+  bool drop_the_dead(StepState& s) {
     bool changed = false;
     for (std::size_t i = 0; i < s.agents.size(); ++i) {
       if (!s.waiting_for(static_cast<int>(i))) continue;
@@ -409,7 +416,11 @@ class WorldSession {
       std::string why;
       if (slot.local && probe(*slot.local) == Liveness::Dead) why = "its process (pid " + std::to_string(slot.pid) + ") is gone";
       // Step 0 also waits for every agent to discover its neighbours: as long as joining may take.
-      else if (!slot.local && waited > (sim_->step_index() == 0 ? options_.join_timeout : options_.agent_timeout))
+      // A remote agent is silent when neither its control nor a repeat of
+      // its last one came within the deadline: one that waits for a silent
+      // neighbour repeats its last control and so is not dropped with it.
+      else if (!slot.local && Clock::now() - s.alive_at[i] >
+                                  (sim_->step_index() == 0 ? options_.join_timeout : options_.agent_timeout))
         why = "no control within the deadline (remote agent)";
       else if (s.rejected_since[i] && Clock::now() - *s.rejected_since[i] > options_.reject_timeout)
         why = "it sent only rejected controls for " + std::to_string(options_.reject_timeout.count()) + " ms";
