@@ -61,3 +61,5 @@ run_label build unit -j 2
 run_label build process
 run_label build slow
 run_label build docker
+run_label build multihost
+run_label build swarm
