@@ -4,6 +4,7 @@ add_executable(flocktrack
   progress.cpp
   sim_command.cpp
   run_command.cpp
+  delay_queue.cpp
   process_memory.cpp
   report_command.cpp
   record_command.cpp
