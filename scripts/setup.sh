@@ -12,7 +12,7 @@ PACKAGES=(
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
   cyclonedds-dev cyclonedds-tools libcycloneddsidl0
   python3 python3-matplotlib python3-numpy
-  iproute2 procps psmisc tcpdump iptables util-linux
+  iproute2 procps psmisc tcpdump iptables util-linux openssl
 )
 
 if [ "$(id -u)" -ne 0 ]; then SUDO=sudo; else SUDO=; fi
