@@ -1,0 +1,25 @@
+# Multi-host tests (label multihost): three network namespaces joined by a
+# bridge stand for three hosts (cluster_lib.sh); world and agents are the
+# real binaries with the network set as on real hosts. Need root; skip (77)
+# otherwise. Domains 41..46 (inside the namespaces: they never meet the
+# process tests' participants on loopback).
+#   ctest --test-dir build -L multihost --output-on-failure
+set(bin $<TARGET_FILE_DIR:flocktrack>)
+set(work ${CMAKE_CURRENT_BINARY_DIR}/work)
+
+# flocktrack_multihost_test(NAME SCRIPT LABEL TIMEOUT ARGS...)
+function(flocktrack_multihost_test name script label timeout)
+  add_test(NAME ${name} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/${script} ${ARGN})
+  set_tests_properties(${name} PROPERTIES
+    LABELS "${label}" TIMEOUT ${timeout} RESOURCE_LOCK dds SKIP_RETURN_CODE 77
+    ENVIRONMENT "BIN=${bin};SRC=${PROJECT_SOURCE_DIR};WORK=${work}/${name}")
+endfunction()
+
+set(domain 40)
+foreach(law multi single)
+  foreach(b IN LISTS FLOCKTRACK_BACKENDS)
+    math(EXPR domain "${domain} + 1")
+    flocktrack_multihost_test(multihost.lockstep.${b}.${law} lockstep_cluster.sh multihost 900
+      ${b} ${law} ${domain} 20 200)
+  endforeach()
+endforeach()
