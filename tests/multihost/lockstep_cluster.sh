@@ -19,6 +19,7 @@
 # headline numbers). Needs root (ip netns) and tcpdump; exits 77 without.
 # Env: BIN, SRC, WORK (set by CTest).
 set -euo pipefail
+trap 'echo "FAIL: line $LINENO: $BASH_COMMAND exited $?" >&2' ERR
 HERE=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 VENDOR=$1 LAW=$2 DOMAIN=$3 AGENTS=${4:-20} STEPS=${5:-200}
 : "${BIN:?}" "${SRC:?}" "${WORK:?}"
@@ -140,7 +141,18 @@ done
 # The world ends the run; bounded wait (count and time).
 world_rc=0
 end=$((SECONDS + RUN_TIMEOUT))
-while kill -0 "$WORLD_PID" 2>/dev/null && [ "$SECONDS" -lt "$end" ]; do sleep 0.5; done
+mid_step=
+while kill -0 "$WORLD_PID" 2>/dev/null && [ "$SECONDS" -lt "$end" ]; do
+  # Counters once half the steps are done: the steady state, without discovery.
+  if [ -z "$mid_step" ]; then
+    step=$(grep '^progress ' "$LOGS/world.log" | tail -n 1 | awk '{print $2}' || true)
+    if [ -n "$step" ] && [ "$step" -ge $((STEPS / 2)) ]; then
+      mid_step=$step
+      mh_wire_counters "$WORK/wire.csv" "mid"
+    fi
+  fi
+  sleep 0.2
+done
 if kill -0 "$WORLD_PID" 2>/dev/null; then
   tail -5 "$LOGS/world.log" >&2
   fail "world still running after ${RUN_TIMEOUT}s"
@@ -157,6 +169,8 @@ for pid in "${AGENT_PIDS[@]}"; do
   wait "$pid" || bad_agents=$((bad_agents + 1))
 done
 mh_wire_counters "$WORK/wire.csv" after
+[ -n "$mid_step" ] || mh_wire_counters "$WORK/wire.csv" "mid"
+echo "mid_step=${mid_step:-$STEPS}" >"$WORK/mid_step.txt"
 sleep 1
 kill -TERM "$CAPTURE_PID" 2>/dev/null || true
 wait "$CAPTURE_PID" 2>/dev/null || true
@@ -190,17 +204,21 @@ foreign=$(grep . "$WORK/bridge-capture.txt" | grep -vcE "$allowed" || true)
 [ "$foreign" = 0 ] || fail "$foreign frames through the switch are not the cluster's UDP/ARP: $(grep . "$WORK/bridge-capture.txt" | grep -vE "$allowed" | head -3)"
 
 # Measurements: bytes each host put on / took off the bridge during the run.
-measure=$(/usr/bin/python3 - "$WORK/wire.csv" "$WORK/run/load.csv" "$WORK/run/summary.json" "$STEPS" <<'PY'
+# Whole run (discovery included) and the second half (from the step the
+# "mid" counters were read at to the end, per step).
+measure=$(/usr/bin/python3 - "$WORK/wire.csv" "$WORK/run/load.csv" "$WORK/run/summary.json" "$STEPS" \
+  "${mid_step:-$STEPS}" <<'PY'
 import csv, json, sys
 rows = {}
 for label, host, rx, tx, rxp, txp in csv.reader(open(sys.argv[1])):
     rows[(label, host)] = (int(rx), int(tx), int(rxp), int(txp))
-steps = int(sys.argv[4])
+steps, mid = int(sys.argv[4]), int(sys.argv[5])
 parts = []
 for h in "wab":
-    b, a = rows[("before", h)], rows[("after", h)]
+    b, m, a = rows[("before", h)], rows[("mid", h)], rows[("after", h)]
     rx, tx = a[0] - b[0], a[1] - b[1]
-    parts.append(f"{h}: tx {tx/1e6:.2f} MB rx {rx/1e6:.2f} MB ({tx/steps/1e3:.1f}/{rx/steps/1e3:.1f} kB/step)")
+    left = max(steps - mid, 1)
+    parts.append(f"{h}: tx {tx/1e6:.2f} MB rx {rx/1e6:.2f} MB, 2nd half {(a[1]-m[1])/left/1e3:.1f}/{(a[0]-m[0])/left/1e3:.1f} kB/step")
 load = list(csv.DictReader(open(sys.argv[2])))
 steady = load[len(load)//2:]
 def mean(k): return sum(float(r[k]) for r in steady) / len(steady)
