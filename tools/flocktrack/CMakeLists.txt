@@ -9,6 +9,7 @@ add_executable(flocktrack
   report_command.cpp
   record_command.cpp
   target_command.cpp
+  pki_command.cpp
 )
 target_link_libraries(flocktrack PRIVATE flocktrack::world flocktrack::agent flocktrack::io flocktrack::transport_select flocktrack::options)
 target_compile_definitions(flocktrack PRIVATE
