@@ -9,5 +9,6 @@ int run_command(int argc, const char* const* argv, const char* self_path);
 int report_command(int argc, const char* const* argv, const char* self_path);
 int record_command(int argc, const char* const* argv);
 int target_command(int argc, const char* const* argv);
+int pki_command(int argc, const char* const* argv);  // pki_command.cpp (DDS Security key store)
 
 }  // namespace flocktrack::cli

@@ -36,6 +36,7 @@ int main(int argc, char** argv) {
   if (command == "report") return flocktrack::cli::report_command(argc - 2, argv + 2, argv[0]);
   if (command == "record") return flocktrack::cli::record_command(argc - 2, argv + 2);
   if (command == "target") return flocktrack::cli::target_command(argc - 2, argv + 2);
+  if (command == "pki") return flocktrack::cli::pki_command(argc - 2, argv + 2);
   std::cerr << "flocktrack: unknown command '" << command << "'\n\n" << kUsage;
   return 2;
 }
