@@ -1,4 +1,4 @@
-# Helpers of the lock-step fault tests (lockstep_faults.cmake), on top of lib.sh.
+# Helpers of the fault tests (lockstep_faults.cmake, realtime.cmake), on top of lib.sh.
 # Every process a test starts is "owned" with its kernel start time, so the
 # cleanup signals it by PID and never a recycled PID of someone else's.
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
@@ -125,4 +125,27 @@ while time.monotonic() < end:
     pass' "$1" &
   HOG_PID=$!
   own "$HOG_PID"
+}
+
+# The preamble of the real-time launcher tests (realtime*.sh, join, delay).
+RT=(--mode realtime --time-scale 0.1 --control-hz 50)
+# launch_and_wait RUN AGENTS [flocktrack run args...]: runs `flocktrack run`
+# on the sine scenario with --agents AGENTS --out RUN (its output in
+# $WORK/launcher.txt), owns it and, once AGENTS have ids, its children;
+# waits (bounded) for it to end and fails unless it exited 0 and the run
+# completed. Sets S to RUN/summary.json.
+launch_and_wait() {
+  local run=$1 agents=$2 launcher
+  shift 2
+  "$BIN/flocktrack" run --scenario "$SRC/scenarios/sine.pbtxt" --agents "$agents" --out "$run" "$@" \
+    > "$WORK/launcher.txt" 2>&1 &
+  launcher=$!
+  own "$launcher"
+  wait_until 300 all_ids_known "$run" "$agents" || fail "not all agents joined: $(tail -3 "$WORK/launcher.txt")"
+  own_run "$run" || true  # own() fails under pipefail for a process already gone (a killed agent)
+  wait_exit "$launcher" 600
+  [ "$EXIT_CODE" = 0 ] ||
+    fail "flocktrack run exited $EXIT_CODE: $(tail -5 "$WORK/launcher.txt"); world: $(tail -5 "$run/logs/world.log")"
+  S=$run/summary.json
+  [ "$(json "$S" "d['completed']")" = True ] || fail "run not completed: $(json "$S" "d.get('reason')")"
 }

@@ -18,18 +18,8 @@ sim_reference "$WORK/sim" multi "$AGENTS" "$STEPS"
 run=$WORK/run
 loss=()
 [ "$PROBABILITY" = 0 ] || loss=(--loss "$PROBABILITY")
-"$BIN/flocktrack" run --scenario "$SRC/scenarios/sine.pbtxt" --law multi --agents "$AGENTS" --steps "$STEPS" \
-  --domain "$DOMAIN" --dds "$DDS" --out "$run" --mode realtime --time-scale 0.1 --control-hz 50 "${loss[@]}" \
-  > "$WORK/launcher.txt" 2>&1 &
-launcher=$!
-own "$launcher"
-wait_until 300 all_ids_known "$run" "$AGENTS" || fail "not all agents joined: $(tail -3 "$WORK/launcher.txt")"
-own_run "$run" || true  # own() fails under pipefail for a process already gone (a killed agent)
-wait_exit "$launcher" 600
-[ "$EXIT_CODE" = 0 ] || fail "flocktrack run exited $EXIT_CODE: $(tail -5 "$WORK/launcher.txt"); world: $(tail -5 "$run/logs/world.log")"
-
-s=$run/summary.json
-[ "$(json "$s" "d['completed']")" = True ] || fail "run not completed: $(json "$s" "d.get('reason')")"
+launch_and_wait "$run" "$AGENTS" --law multi --steps "$STEPS" --domain "$DOMAIN" --dds "$DDS" "${RT[@]}" "${loss[@]}"
+s=$S
 [ "$(json "$s" "d['mode']")" = realtime ] || fail "mode = $(json "$s" "d['mode']")"
 [ "$(json "$s" "d['agents_final']")" = "$AGENTS" ] || fail "agents_final = $(json "$s" "d['agents_final']")"
 recall=$(json "$s" "d['neighbour_recall_mean']")

@@ -11,18 +11,8 @@ fresh_work
 trap cleanup_owned EXIT
 
 run=$WORK/run
-"$BIN/flocktrack" run --scenario "$SRC/scenarios/sine.pbtxt" --law multi --agents "$AGENTS" --steps "$STEPS" \
-  --domain "$DOMAIN" --dds "$DDS" --out "$run" --mode realtime --time-scale 0.1 --control-hz 50 --kill "$K@$T" \
-  > "$WORK/launcher.txt" 2>&1 &
-launcher=$!
-own "$launcher"
-wait_until 300 all_ids_known "$run" "$AGENTS" || fail "not all agents joined: $(tail -3 "$WORK/launcher.txt")"
-own_run "$run" || true  # own() fails under pipefail for a process already gone (a killed agent)
-wait_exit "$launcher" 600
-[ "$EXIT_CODE" = 0 ] || fail "flocktrack run exited $EXIT_CODE: $(tail -5 "$WORK/launcher.txt"); world: $(tail -5 "$run/logs/world.log")"
-
-s=$run/summary.json
-[ "$(json "$s" "d['completed']")" = True ] || fail "run not completed: $(json "$s" "d.get('reason')")"
+launch_and_wait "$run" "$AGENTS" --law multi --steps "$STEPS" --domain "$DOMAIN" --dds "$DDS" "${RT[@]}" --kill "$K@$T"
+s=$S
 killed=$(json "$s" "' '.join(map(str, sorted(d['killed'])))")
 [ "$(json "$s" "len(d['killed'])")" = "$K" ] || fail "killed = $(json "$s" "d['killed']"), wanted $K"
 [ "$(json "$s" "sorted(d['dropped_agents']) == sorted(d['killed'])")" = True ] ||

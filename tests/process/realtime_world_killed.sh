@@ -12,16 +12,15 @@ trap cleanup_owned EXIT
 run=$WORK/run
 mkdir -p "$WORK/logs"
 max=$((AGENTS + 10))
-rt=(--mode realtime --time-scale 0.1 --control-hz 50)
 "$BIN/flocktrack-world" --scenario "$SRC/scenarios/sine.pbtxt" --law multi --agents "$AGENTS" --steps 4000 \
-  --dds "$DDS" --domain "$DOMAIN" --max-participants "$max" --join-timeout 120 --out "$run" "${rt[@]}" \
+  --dds "$DDS" --domain "$DOMAIN" --max-participants "$max" --join-timeout 120 --out "$run" "${RT[@]}" \
   > /dev/null 2> "$WORK/logs/world.log" &
 world=$!
 own "$world"
 agents=()
 for i in $(seq 0 $((AGENTS - 1))); do
   "$BIN/flocktrack-agent" --dds "$DDS" --domain "$DOMAIN" --max-participants "$max" --join-timeout 120 \
-    --world-timeout "$WORLD_TIMEOUT" --log-level info "${rt[@]}" > "$WORK/logs/agent-$i.log" 2>&1 &
+    --world-timeout "$WORLD_TIMEOUT" --log-level info "${RT[@]}" > "$WORK/logs/agent-$i.log" 2>&1 &
   agents+=($!)
   own $!
 done

@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "delay_queue.hpp"
 #include "flocktrack/agent/cells.hpp"
 #include "flocktrack/common/age_histogram.hpp"
 #include "flocktrack/io/cli.hpp"
@@ -206,21 +207,43 @@ int run_tool(const std::vector<std::string>& argv, const fs::path& log) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
 }
 
-// --loss: this launcher (and so every child) moves to a network namespace of
-// its own, with only a loopback, where iptables drops `probability` of every
-// UDP datagram into lo. The host's interfaces are never touched.
-void enter_lossy_namespace(double probability, const fs::path& log) {
+// --loss and --delay: this launcher (and so every child) moves to a network
+// namespace of its own, with only a loopback. The host's interfaces are never
+// touched.
+void enter_own_namespace(const fs::path& log) {
   if (unshare(CLONE_NEWNET) != 0)
-    throw std::runtime_error(std::string("--loss needs a network namespace of its own: unshare(CLONE_NEWNET): ") +
-                             std::strerror(errno) + " (run as root)");
+    throw std::runtime_error(std::string("--loss and --delay need a network namespace of their own: "
+                                         "unshare(CLONE_NEWNET): ") + std::strerror(errno) + " (run as root)");
   if (run_tool({"ip", "link", "set", "lo", "up"}, log) != 0)
-    throw std::runtime_error("--loss: 'ip link set lo up' failed in the run's namespace; see " + log.string());
+    throw std::runtime_error("'ip link set lo up' failed in the run's namespace; see " + log.string());
+}
+
+// --loss: iptables drops `probability` of every UDP datagram into lo.
+void add_loss_rule(double probability, const fs::path& log) {
   char p[32];
   std::snprintf(p, sizeof p, "%.6f", probability);
   if (run_tool({"iptables", "-A", "INPUT", "-i", "lo", "-p", "udp", "-m", "statistic", "--mode", "random",
                 "--probability", p, "-j", "DROP"}, log) != 0)
     throw std::runtime_error("--loss: iptables could not add the statistic DROP rule (Debian package iptables); see " +
                              log.string());
+}
+
+// --delay: every UDP datagram leaving on lo goes to the holding process
+// (delay_queue.hpp), already bound to the queue.
+void add_delay_rule(int queue_num, const fs::path& log) {
+  if (run_tool({"iptables", "-A", "OUTPUT", "-o", "lo", "-p", "udp", "-j", "NFQUEUE", "--queue-num",
+                std::to_string(queue_num)}, log) != 0)
+    throw std::runtime_error("--delay: iptables could not add the NFQUEUE rule; see " + log.string());
+}
+
+// "key value" lines (the delay queue's stats) as JSON fields "<prefix>key": value.
+std::vector<std::pair<std::string, std::string>> stats_fields(const fs::path& path, const std::string& prefix) {
+  std::vector<std::pair<std::string, std::string>> fields;
+  std::ifstream in(path);
+  std::string key;
+  double value = 0;
+  while (in >> key >> value) fields.emplace_back(prefix + key, io::JsonObject::format_number(value));
+  return fields;
 }
 
 // Appends fields to the world's summary.json (a JSON object), skipping keys
@@ -310,7 +333,9 @@ int run_command(int argc, const char* const* argv, const char*) {
       .option("kill", "K@T", "SIGKILL K agents (the highest ids) at simulated time T seconds")
       .option("pause", "K@T,D", "SIGSTOP K agents (the highest ids not killed) at simulated time T for D wall seconds")
       .option("loss", "P", "drop P (0..1) of every UDP datagram, in a network namespace the launcher creates "
-                           "(needs root and iptables; the host's interfaces are not touched)");
+                           "(needs root and iptables; the host's interfaces are not touched)")
+      .option("delay", "MS[,JITTER]", "hold every UDP datagram MS +- JITTER ms (uniform; simulated ms in realtime, "
+                                      "wall ms in lockstep) in the launcher's network namespace (NFQUEUE; root)");
 
   io::Scenario scenario;
   std::string law, out_dir, dds;
@@ -321,6 +346,8 @@ int run_command(int argc, const char* const* argv, const char*) {
   std::string mode;
   std::optional<Fault> kill_fault, pause_fault;
   double loss = 0.0;
+  std::optional<DelaySpec> delay;
+  double time_scale = 1.0;
   try {
     if (!cl.parse(argc, argv)) return 0;
     scenario = io::load_scenario_file(cl.get("scenario"));
@@ -393,6 +420,8 @@ int run_command(int argc, const char* const* argv, const char*) {
       loss = cl.get_double("loss");
       if (!(loss >= 0.0 && loss < 1.0)) throw io::UsageError("--loss must be 0 <= P < 1, got " + *p);
     }
+    if (auto d = cl.get_optional("delay")) delay = parse_delay(*d);
+    if (mode == "realtime") time_scale = cl.get_double("time-scale");
     for (const char* exe : {"flocktrack-world", "flocktrack-agent"})
       if (!fs::exists(sibling(exe))) throw io::UsageError(std::string(exe) + " not found beside flocktrack");
   } catch (const std::exception& e) {
@@ -407,11 +436,24 @@ int run_command(int argc, const char* const* argv, const char*) {
     std::cerr << "flocktrack run: cannot create " << logs << ": " << ec.message() << "\n";
     return 2;
   }
-  if (loss > 0.0) {
+  DelayQueue delay_queue;
+  if (loss > 0.0 || delay) {
     try {
-      enter_lossy_namespace(loss, logs / "netns.log");
-      std::cerr << "flocktrack run: in a network namespace of its own, dropping " << loss
-                << " of UDP datagrams on loopback\n";
+      enter_own_namespace(logs / "netns.log");
+      if (loss > 0.0) {
+        add_loss_rule(loss, logs / "netns.log");
+        std::cerr << "flocktrack run: in a network namespace of its own, dropping " << loss
+                  << " of UDP datagrams on loopback\n";
+      }
+      if (delay) {
+        // Simulated ms in real time: the wall hold is MS / S.
+        delay_queue = start_delay_queue(delay->delay_ms / time_scale, delay->jitter_ms / time_scale, 0,
+                                        logs / "delay.txt");
+        add_delay_rule(0, logs / "netns.log");
+        std::cerr << "flocktrack run: in a network namespace of its own, holding every UDP datagram "
+                  << delay->delay_ms / time_scale << " +- " << delay->jitter_ms / time_scale << " wall ms (pid "
+                  << delay_queue.pid << ")\n";
+      }
     } catch (const std::exception& e) {
       std::cerr << "flocktrack run: " << e.what() << "\n";
       return 1;
@@ -628,18 +670,23 @@ int run_command(int argc, const char* const* argv, const char*) {
             << "," << c.usage.ru_stime.tv_sec + c.usage.ru_stime.tv_usec * 1e-6 << "," << c.usage.ru_maxrss << ","
             << c.max_pss_kib << "," << c.max_private_kib << "\n";
   }
-  if (loss > 0.0) run_tool({"iptables", "-n", "-v", "-x", "-L", "INPUT"}, logs / "iptables.txt");
+  if (loss > 0.0 || delay) run_tool({"iptables", "-n", "-v", "-x", "-L"}, logs / "iptables.txt");
+  stop_delay_queue(delay_queue);
   // The run's mode and faults, for every run (the world knows neither the
   // launcher's faults nor the agents' state ages).
-  add_summary_fields(fs::path(out_dir) / "summary.json",
-                     {{"mode", "\"" + mode + "\""},
+  std::vector<std::pair<std::string, std::string>> fields = {
+                      {"mode", "\"" + mode + "\""},
                       {"state_age_ms_p95", mode == "realtime" ? merged_state_age_p95(logs, agents) : "null"},
                       {"loss", io::JsonObject::format_number(loss)},
-                      {"delay_ms", "0"},
-                      {"jitter_ms", "0"},
+                      {"delay_ms", io::JsonObject::format_number(delay ? delay->delay_ms : 0.0)},
+                      {"jitter_ms", io::JsonObject::format_number(delay ? delay->jitter_ms : 0.0)},
                       {"killed", json_ids(killed)},
                       {"paused", json_ids(paused)},
-                      {"joined", "[]"}});
+                      {"joined", "[]"}};
+  if (delay)  // what the holding process did (logs/delay.txt), e.g. delay_queued, delay_released
+    for (auto& f : stats_fields(logs / "delay.txt", "delay_"))
+      if (f.first != "delay_delay_ms" && f.first != "delay_jitter_ms") fields.push_back(std::move(f));
+  add_summary_fields(fs::path(out_dir) / "summary.json", fields);
   const int world_code = children[0].exit_code;
   int failed_agents = 0;
   for (std::size_t i = 1; i < children.size(); ++i) failed_agents += children[i].exit_code != 0;

@@ -373,6 +373,8 @@ class RealtimeSession {
     extras.number("control_hz", rt_.control_hz);
     extras.integer("body_every_steps", body_every_);
     extras.raw("neighbour_recall_mean", recall_n_ ? io::JsonObject::format_number(recall_sum_ / recall_n_) : "null");
+    extras.raw("control_age_ms_p05", optional_number(control_age_.percentile(0.05)));
+    extras.raw("control_age_ms_p50", optional_number(control_age_.percentile(0.5)));
     extras.raw("control_age_ms_p95", optional_number(control_age_.percentile(0.95)));
     extras.integer("controls_received", controls_received_);
     extras.integer("controls_missed", controls_missed_);

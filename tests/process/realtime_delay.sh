@@ -1,0 +1,41 @@
+#!/usr/bin/env bash
+# The launcher's --delay MS[,JITTER]: in its own network namespace every UDP
+# datagram on lo goes to NFQUEUE and is held MS ± JITTER (simulated ms in
+# real time, wall ms in lock-step) by a holding process (delay_queue.hpp).
+#   realtime: the run completes and every control the world applied answers a
+#             body at least 2·MS old (body out, control back, both held): the
+#             p05 control age is >= 2·(MS − JITTER); without the delay it is
+#             ~10–20 ms. The holding process queued and released datagrams.
+#   lockstep: delay costs time, never correctness: bit-identical to
+#             flocktrack sim, 0 misses.
+# usage: realtime_delay.sh DOMAIN DDS MODE [AGENTS] [STEPS] [MS] [JITTER]
+source "$(dirname "$0")/faults_lib.sh"
+DOMAIN=$1 DDS=$2 MODE=$3 AGENTS=${4:-20} STEPS=${5:-300} MS=${6:-20} JITTER=${7:-0}
+fresh_work
+trap cleanup_owned EXIT
+
+run=$WORK/run
+if [ "$MODE" = lockstep ]; then
+  sim_reference "$WORK/sim" multi "$AGENTS" "$STEPS"
+  launch_and_wait "$run" "$AGENTS" --law multi --steps "$STEPS" --domain "$DOMAIN" --dds "$DDS" --delay "$MS,$JITTER"
+  assert_identical "$WORK/sim" "$run"
+  assert_clean_run "$S" "$AGENTS"
+else
+  launch_and_wait "$run" "$AGENTS" --law multi --steps "$STEPS" --domain "$DOMAIN" --dds "$DDS" "${RT[@]}" \
+    --delay "$MS,$JITTER"
+  [ "$(json "$S" "d['agents_final']")" = "$AGENTS" ] || fail "agents_final = $(json "$S" "d['agents_final']")"
+  p05=$(json "$S" "d['control_age_ms_p05']")
+  awk -v a="$p05" -v m="$MS" -v j="$JITTER" 'BEGIN { exit !(a >= 2 * (m - j)) }' ||
+    fail "control age p05 $p05 ms < 2 x ($MS - $JITTER) ms: the datagrams were not held"
+fi
+[ "$(json "$S" "d['delay_ms'] == $MS and d['jitter_ms'] == $JITTER")" = True ] ||
+  fail "delay_ms $(json "$S" "d['delay_ms']"), jitter_ms $(json "$S" "d['jitter_ms']")"
+queued=$(json "$S" "int(d['delay_queued'])")
+[ "$queued" -gt 0 ] && [ "$(json "$S" "d['delay_released'] > 0.9 * d['delay_queued']")" = True ] ||
+  fail "the holding process queued $queued, released $(json "$S" "d['delay_released']")"
+nfq=$(awk '$3 == "NFQUEUE" {print $1}' "$run/logs/iptables.txt")
+[ -n "$nfq" ] && [ "$nfq" -gt 0 ] || fail "the NFQUEUE rule matched nothing: $(cat "$run/logs/iptables.txt")"
+echo "PASS: $DDS $MODE, $AGENTS agents x $STEPS steps, delay $MS ± $JITTER ms: $queued datagrams held" \
+  "(max $(json "$S" "d['delay_max_held']") at once), control age p05/p50/p95" \
+  "$(json "$S" "d.get('control_age_ms_p05')")/$(json "$S" "d.get('control_age_ms_p50')")/$(json "$S" "d.get('control_age_ms_p95')") ms" \
+  "$( [ "$MODE" = lockstep ] && echo "(bit-identical to flocktrack sim, 0 misses)")"

@@ -1,0 +1,257 @@
+#include "delay_queue.hpp"
+
+#include <arpa/inet.h>
+#include <linux/netfilter.h>
+#include <linux/netfilter/nfnetlink.h>
+#include <linux/netfilter/nfnetlink_queue.h>
+#include <linux/netlink.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/prctl.h>
+#include <sys/socket.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <cstring>
+#include <fstream>
+#include <queue>
+#include <random>
+#include <stdexcept>
+#include <thread>
+#include <vector>
+
+#include "flocktrack/io/cli.hpp"
+
+namespace flocktrack::cli {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+volatile sig_atomic_t g_stop = 0;  // the holding process's own (forked) copy; set by SIGTERM
+void on_term(int) { g_stop = 1; }
+
+// One netlink message to the queue subsystem, attributes appended by add().
+class Message {
+ public:
+  Message(std::uint16_t type, int queue_num, std::uint16_t flags) {
+    buf_.resize(NLMSG_HDRLEN + NLMSG_ALIGN(sizeof(nfgenmsg)));
+    auto* h = reinterpret_cast<nlmsghdr*>(buf_.data());
+    h->nlmsg_type = static_cast<std::uint16_t>((NFNL_SUBSYS_QUEUE << 8) | type);
+    h->nlmsg_flags = static_cast<std::uint16_t>(NLM_F_REQUEST | flags);
+    auto* g = reinterpret_cast<nfgenmsg*>(buf_.data() + NLMSG_HDRLEN);
+    g->nfgen_family = AF_UNSPEC;
+    g->version = NFNETLINK_V0;
+    g->res_id = htons(static_cast<std::uint16_t>(queue_num));
+  }
+  template <class T>
+  Message& add(std::uint16_t type, const T& value) {
+    const std::size_t at = buf_.size();
+    buf_.resize(at + NLA_ALIGN(NLA_HDRLEN + sizeof(T)));
+    auto* a = reinterpret_cast<nlattr*>(buf_.data() + at);
+    a->nla_type = type;
+    a->nla_len = static_cast<std::uint16_t>(NLA_HDRLEN + sizeof(T));
+    std::memcpy(buf_.data() + at + NLA_HDRLEN, &value, sizeof(T));
+    return *this;
+  }
+  bool send(int fd) {
+    reinterpret_cast<nlmsghdr*>(buf_.data())->nlmsg_len = static_cast<std::uint32_t>(buf_.size());
+    sockaddr_nl kernel{};
+    kernel.nl_family = AF_NETLINK;
+    return sendto(fd, buf_.data(), buf_.size(), 0, reinterpret_cast<sockaddr*>(&kernel), sizeof kernel) ==
+           static_cast<ssize_t>(buf_.size());
+  }
+
+ private:
+  std::vector<char> buf_;
+};
+
+// Sends a config message and waits for the kernel's ack; "" or the error.
+std::string configure(int fd, Message m) {
+  if (!m.send(fd)) return std::string("send: ") + std::strerror(errno);
+  char buf[4096];
+  const ssize_t got = recv(fd, buf, sizeof buf, 0);
+  if (got < 0) return std::string("recv: ") + std::strerror(errno);
+  const auto* h = reinterpret_cast<const nlmsghdr*>(buf);
+  if (h->nlmsg_type == NLMSG_ERROR) {
+    const auto* e = reinterpret_cast<const nlmsgerr*>(NLMSG_DATA(h));
+    if (e->error != 0) return std::strerror(-e->error);
+  }
+  return "";
+}
+
+struct Held {
+  Clock::time_point release;
+  std::uint32_t id;  // network order, as the kernel gave it
+  bool operator>(const Held& o) const { return release > o.release; }
+};
+
+// The holding process: never returns.
+[[noreturn]] void hold_loop(int fd, int ready_fd, double delay_ms, double jitter_ms, int queue_num,
+                            const std::filesystem::path& stats) {
+  auto tell = [&](const std::string& what) {
+    (void)!write(ready_fd, what.c_str(), what.size());
+    close(ready_fd);
+  };
+  nfqnl_msg_config_cmd bind{};
+  bind.command = NFQNL_CFG_CMD_BIND;
+  bind.pf = htons(AF_INET);
+  if (auto e = configure(fd, Message(NFQNL_MSG_CONFIG, queue_num, NLM_F_ACK).add(NFQA_CFG_CMD, bind)); !e.empty()) {
+    tell("binding NFQUEUE " + std::to_string(queue_num) + ": " + e);
+    _exit(1);
+  }
+  nfqnl_msg_config_params params{};
+  params.copy_range = 0;
+  params.copy_mode = NFQNL_COPY_META;  // ids only: the payload stays in the kernel
+  const std::uint32_t maxlen = htonl(1u << 16);
+  if (auto e = configure(fd, Message(NFQNL_MSG_CONFIG, queue_num, NLM_F_ACK).add(NFQA_CFG_PARAMS, params)); !e.empty()) {
+    tell("NFQUEUE copy mode: " + e);
+    _exit(1);
+  }
+  if (auto e = configure(fd, Message(NFQNL_MSG_CONFIG, queue_num, NLM_F_ACK).add(NFQA_CFG_QUEUE_MAXLEN, maxlen));
+      !e.empty()) {
+    tell("NFQUEUE length: " + e);
+    _exit(1);
+  }
+  tell("ok");
+
+  std::mt19937_64 random(std::random_device{}());
+  std::uniform_real_distribution<double> hold_ms(delay_ms - jitter_ms, delay_ms + jitter_ms);
+  std::priority_queue<Held, std::vector<Held>, std::greater<>> held;
+  std::uint64_t queued = 0, released = 0, overruns = 0;
+  std::size_t max_held = 0;
+  std::vector<char> buf(1 << 16);
+  while (!g_stop) {
+    const auto now = Clock::now();
+    while (!held.empty() && held.top().release <= now) {
+      nfqnl_msg_verdict_hdr v{htonl(NF_ACCEPT), held.top().id};
+      Message(NFQNL_MSG_VERDICT, queue_num, 0).add(NFQA_VERDICT_HDR, v).send(fd);
+      held.pop();
+      ++released;
+    }
+    int timeout_ms = 100;
+    if (!held.empty())
+      timeout_ms = static_cast<int>(std::clamp<long long>(
+          std::chrono::ceil<std::chrono::milliseconds>(held.top().release - Clock::now()).count(), 0, 100));
+    pollfd pfd{fd, POLLIN, 0};
+    if (poll(&pfd, 1, timeout_ms) <= 0) continue;
+    const ssize_t got = recv(fd, buf.data(), buf.size(), MSG_DONTWAIT);
+    if (got < 0) {
+      if (errno == ENOBUFS) ++overruns;  // the socket overflowed: those datagrams stay queued in the kernel
+      continue;
+    }
+    const auto arrived = Clock::now();
+    int left = static_cast<int>(got);
+    for (auto* h = reinterpret_cast<nlmsghdr*>(buf.data()); NLMSG_OK(h, left); h = NLMSG_NEXT(h, left)) {
+      if ((h->nlmsg_type & 0xff) != NFQNL_MSG_PACKET) continue;
+      int attr_left = static_cast<int>(h->nlmsg_len - NLMSG_HDRLEN - NLMSG_ALIGN(sizeof(nfgenmsg)));
+      auto* a = reinterpret_cast<nlattr*>(static_cast<char*>(NLMSG_DATA(h)) + NLMSG_ALIGN(sizeof(nfgenmsg)));
+      for (; attr_left >= static_cast<int>(NLA_HDRLEN) && a->nla_len >= NLA_HDRLEN &&
+             a->nla_len <= attr_left;
+           attr_left -= NLA_ALIGN(a->nla_len), a = reinterpret_cast<nlattr*>(reinterpret_cast<char*>(a) + NLA_ALIGN(a->nla_len))) {
+        if ((a->nla_type & NLA_TYPE_MASK) != NFQA_PACKET_HDR) continue;
+        nfqnl_msg_packet_hdr ph;
+        std::memcpy(&ph, reinterpret_cast<char*>(a) + NLA_HDRLEN, sizeof ph);
+        const double ms = std::max(0.0, hold_ms(random));
+        held.push({arrived + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double, std::milli>(ms)),
+                   ph.packet_id});
+        ++queued;
+        max_held = std::max(max_held, held.size());
+      }
+    }
+  }
+  {
+    std::ofstream out(stats);  // closed before _exit, which runs no destructors
+    out << "delay_ms " << delay_ms << "\njitter_ms " << jitter_ms << "\nqueued " << queued << "\nreleased " << released
+        << "\nheld_at_exit " << held.size() << "\nmax_held " << max_held << "\nsocket_overruns " << overruns << "\n";
+  }
+  _exit(0);
+}
+
+}  // namespace
+
+DelaySpec parse_delay(const std::string& text) {
+  DelaySpec d;
+  const auto comma = text.find(',');
+  try {
+    std::size_t used = 0;
+    const std::string ms = text.substr(0, comma);
+    d.delay_ms = std::stod(ms, &used);
+    if (used != ms.size()) throw std::invalid_argument(ms);
+    if (comma != std::string::npos) {
+      const std::string j = text.substr(comma + 1);
+      d.jitter_ms = std::stod(j, &used);
+      if (used != j.size()) throw std::invalid_argument(j);
+    }
+  } catch (const std::exception&) {
+    throw io::UsageError("--delay takes MS or MS,JITTER (milliseconds), got '" + text + "'");
+  }
+  if (!(d.delay_ms > 0.0 && d.delay_ms <= 10000.0))
+    throw io::UsageError("--delay " + text + ": MS must be > 0 and <= 10000");
+  if (!(d.jitter_ms >= 0.0 && d.jitter_ms <= d.delay_ms))
+    throw io::UsageError("--delay " + text + ": JITTER must be 0 <= JITTER <= MS (a datagram cannot leave early)");
+  return d;
+}
+
+DelayQueue start_delay_queue(double wall_delay_ms, double wall_jitter_ms, int queue_num,
+                             const std::filesystem::path& stats) {
+  const int fd = socket(AF_NETLINK, SOCK_RAW | SOCK_CLOEXEC, NETLINK_NETFILTER);
+  if (fd < 0) throw std::runtime_error(std::string("--delay: netlink socket: ") + std::strerror(errno));
+  const int size = 16 << 20;
+  setsockopt(fd, SOL_SOCKET, SO_RCVBUFFORCE, &size, sizeof size);
+  sockaddr_nl self{};
+  self.nl_family = AF_NETLINK;
+  if (::bind(fd, reinterpret_cast<sockaddr*>(&self), sizeof self) != 0) {
+    close(fd);
+    throw std::runtime_error(std::string("--delay: netlink bind: ") + std::strerror(errno));
+  }
+  int ready[2];
+  if (pipe(ready) != 0) {
+    close(fd);
+    throw std::runtime_error(std::string("--delay: pipe: ") + std::strerror(errno));
+  }
+  const pid_t parent = getpid();
+  const pid_t pid = fork();
+  if (pid < 0) throw std::runtime_error(std::string("--delay: fork: ") + std::strerror(errno));
+  if (pid == 0) {
+    close(ready[0]);
+    prctl(PR_SET_PDEATHSIG, SIGKILL);  // a datagram held past the launcher is of no use
+    if (getppid() != parent) _exit(1);
+    struct sigaction sa {};
+    sa.sa_handler = on_term;
+    sigaction(SIGTERM, &sa, nullptr);
+    sigaction(SIGINT, &sa, nullptr);
+    hold_loop(fd, ready[1], wall_delay_ms, wall_jitter_ms, queue_num, stats);
+  }
+  close(fd);
+  close(ready[1]);
+  char answer[512] = {};
+  const ssize_t got = read(ready[0], answer, sizeof answer - 1);
+  close(ready[0]);
+  DelayQueue q{pid};
+  if (got <= 0 || std::string(answer) != "ok") {
+    stop_delay_queue(q);
+    throw std::runtime_error("--delay: " + (got > 0 ? std::string(answer) : std::string("the holding process died")));
+  }
+  return q;
+}
+
+void stop_delay_queue(DelayQueue& queue) {
+  if (queue.pid <= 0) return;
+  kill(queue.pid, SIGTERM);
+  int status = 0;
+  for (int i = 0; i < 100; ++i) {
+    if (waitpid(queue.pid, &status, WNOHANG) == queue.pid) {
+      queue.pid = -1;
+      return;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  kill(queue.pid, SIGKILL);
+  waitpid(queue.pid, &status, 0);
+  queue.pid = -1;
+}
+
+}  // namespace flocktrack::cli
