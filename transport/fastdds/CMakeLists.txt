@@ -28,6 +28,7 @@ target_compile_options(flocktrack_fastdds_types PRIVATE -w)
 add_library(flocktrack_fastdds
   src/fastdds_participant.cpp
   src/fastdds_settings.cpp
+  src/fastdds_security.cpp
   src/discovery_server.cpp
   src/run_support.cpp
   $<TARGET_OBJECTS:flocktrack_fastdds_types>
