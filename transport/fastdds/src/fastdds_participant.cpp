@@ -29,6 +29,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "fastdds_security.hpp"
 #include "fastdds_settings.hpp"
 #include "type_bindings.hpp"
 
@@ -524,6 +525,7 @@ std::unique_ptr<Participant> create_fastdds_participant(const ParticipantConfig&
   }
 
   dds::DomainParticipantQos pq = participant_qos(config, tuning, index, servers);
+  apply_dds_security(pq, config, !servers.empty());  // FLOCKTRACK_DDS_SECURITY: fastdds_security.hpp
   dds::DomainParticipant* dp = dds::DomainParticipantFactory::get_instance()->create_participant(
       static_cast<dds::DomainId_t>(config.domain_id), pq, nullptr, dds::StatusMask::none());
   if (dp == nullptr)
