@@ -25,6 +25,7 @@ set_source_files_properties(${gen_dir}/flocktrack.c PROPERTIES COMPILE_OPTIONS "
 add_library(flocktrack_cyclonedds
   src/cyclonedds_participant.cpp
   src/cyclonedds_config.cpp
+  src/cyclonedds_security.cpp
   src/bind_pin.cpp
   ${gen_dir}/flocktrack.c
 )
