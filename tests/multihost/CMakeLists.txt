@@ -34,3 +34,15 @@ endif()
 if(has_cyclonedds GREATER -1)
   flocktrack_multihost_test(multihost.unreachable.cyclonedds unreachable.sh multihost 600 cyclonedds 46)
 endif()
+
+# Docker swarm mode (label swarm): docker/stack.yml on a single-node swarm of
+# a private dockerd, 10 agents, bit-identical to flocktrack sim. Shares the
+# docker test's engine data root (cached images) and lock; the script lives
+# with the docker tests.
+if(NOT DEFINED FLOCKTRACK_DOCKER_TEST_DIR)
+  set(FLOCKTRACK_DOCKER_TEST_DIR "$ENV{HOME}/.cache/flocktrack/docker-test")
+endif()
+add_test(NAME swarm.stack
+  COMMAND bash ${PROJECT_SOURCE_DIR}/tests/docker/swarm_test.sh ${FLOCKTRACK_DOCKER_TEST_DIR})
+set_tests_properties(swarm.stack PROPERTIES
+  LABELS "swarm" SKIP_RETURN_CODE 77 TIMEOUT 3600 RUN_SERIAL TRUE)
