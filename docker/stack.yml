@@ -15,7 +15,10 @@
 #              FT_DS_IMAGE names an image that does, e.g. the Dockerfile's
 #              `deps` stage: docker build --target deps -t flocktrack:deps .)
 #   cyclonedds FT_DDS=cyclonedds; the `discovery` service then idles, and
-#              FT_DDS_PEERS must list the tasks' addresses (not tested here).
+#              FT_DDS_PEERS lists the tasks' addresses: with endpoint_mode
+#              dnsrr the overlay has no virtual IPs, so the tasks take the
+#              subnet's first addresses, e.g. for 10 agents
+#              FT_DDS_PEERS=$(seq -f '10.214.7.%g' -s, 2 18)
 # The network is `internal`: the tasks get no gateway bridge and cannot
 # reach anything outside the overlay (not even a DNS forwarder, see dns).
 #

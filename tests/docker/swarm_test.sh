@@ -14,7 +14,8 @@
 # which the runtime image lacks, so it serves as FT_DS_IMAGE.
 # Needs root and scripts/setup-docker.sh; SKIP (77) otherwise.
 # Knobs: FT_TEST_AGENTS (10), FT_TEST_STEPS (200), FT_TEST_LAW (multi),
-# FT_TEST_DDS (fastdds), FT_TEST_DOMAIN (44), FT_TEST_RUN_TIMEOUT (600),
+# FT_TEST_DDS (fastdds; cyclonedds lists the overlay's first addresses as
+# FLOCKTRACK_DDS_PEERS unless FT_DDS_PEERS is set), FT_TEST_DOMAIN (44), FT_TEST_RUN_TIMEOUT (600),
 # FT_TEST_BUILD_TIMEOUT (3000), FT_TEST_NO_BUILD=1 uses the images as they
 # are (for working on this script), FT_TEST_KEEP=1 keeps the results.
 set -euo pipefail
@@ -132,6 +133,14 @@ chown 10001:10001 "$RESULTS"
 export FT_AGENTS=$AGENTS FT_STEPS=$STEPS FT_LAW=$LAW FT_DDS=$VENDOR FT_SCENARIO=$SCENARIO FT_DOMAIN=$DOMAIN \
   FT_DS_PORT=$((7400 + 700 * DOMAIN + 698)) FT_RESULTS=$RESULTS FT_IMAGE=$IMAGE FT_DS_IMAGE=$IMAGE-deps \
   FT_SUBNET=$SUBNET FT_JOIN_TIMEOUT=120
+if [ "$VENDOR" = cyclonedds ] && [ -z "${FT_DDS_PEERS:-}" ]; then
+  # Cyclone DDS: peers are addresses. With endpoint_mode dnsrr the overlay
+  # hands out no virtual IPs, so the tasks take the subnet's first
+  # addresses (.1 is the overlay's gateway): list agents + world +
+  # discovery, with a few to spare.
+  FT_DDS_PEERS=$(seq -f "${SUBNET%.*}.%g" -s, 2 $((AGENTS + 8)))
+  export FT_DDS_PEERS
+fi
 start=$SECONDS
 "$DOCKER" stack deploy -c "$SRC/docker/stack.yml" "$STACK" >"$WORK/swarm-deploy.log" 2>&1 ||
   { cat "$WORK/swarm-deploy.log"; fail "docker stack deploy"; }

@@ -42,7 +42,9 @@ endif()
 if(NOT DEFINED FLOCKTRACK_DOCKER_TEST_DIR)
   set(FLOCKTRACK_DOCKER_TEST_DIR "$ENV{HOME}/.cache/flocktrack/docker-test")
 endif()
-add_test(NAME swarm.stack
-  COMMAND bash ${PROJECT_SOURCE_DIR}/tests/docker/swarm_test.sh ${FLOCKTRACK_DOCKER_TEST_DIR})
-set_tests_properties(swarm.stack PROPERTIES
-  LABELS "swarm" SKIP_RETURN_CODE 77 TIMEOUT 3600 RUN_SERIAL TRUE)
+foreach(b IN LISTS FLOCKTRACK_BACKENDS)
+  add_test(NAME swarm.stack.${b}
+    COMMAND bash ${PROJECT_SOURCE_DIR}/tests/docker/swarm_test.sh ${FLOCKTRACK_DOCKER_TEST_DIR})
+  set_tests_properties(swarm.stack.${b} PROPERTIES
+    LABELS "swarm" SKIP_RETURN_CODE 77 TIMEOUT 3600 RUN_SERIAL TRUE ENVIRONMENT "FT_TEST_DDS=${b}")
+endforeach()
