@@ -16,7 +16,10 @@
 #   cyclonedds: FLOCKTRACK_DDS_PEERS=198.18.0.1,198.18.0.2,198.18.0.3
 # Leaves in $WORK: sim/, run/ (the world's results, logs/), wire.csv (eth0
 # counters of each host before and after), measure.txt (one line with the
-# headline numbers). Needs root (ip netns) and tcpdump; exits 77 without.
+# headline numbers). MH_FASTDDS_DISCOVERY=peers: Fast DDS with
+# FLOCKTRACK_DDS_PEERS instead of the server (docs/multihost.md §1: it
+# reaches only the first 4 participant indices of a remote host).
+# Needs root (ip netns) and tcpdump; exits 77 without.
 # Env: BIN, SRC, WORK (set by CTest).
 set -euo pipefail
 trap 'echo "FAIL: line $LINENO: $BASH_COMMAND exited $?" >&2' ERR
@@ -26,6 +29,7 @@ VENDOR=$1 LAW=$2 DOMAIN=$3 AGENTS=${4:-20} STEPS=${5:-200}
 SCENARIO=${MH_SCENARIO:-$SRC/scenarios/sine.pbtxt}
 JOIN_TIMEOUT=${MH_JOIN_TIMEOUT:-120}
 RUN_TIMEOUT=${MH_RUN_TIMEOUT:-900}
+FASTDDS_DISCOVERY=${MH_FASTDDS_DISCOVERY:-server}
 
 skip() { echo "SKIP: $*"; exit 77; }
 fail() { echo "FAIL: $*" >&2; exit 1; }
@@ -78,7 +82,10 @@ peers="$MH_ADDR_w,$MH_ADDR_a,$MH_ADDR_b"
 net_env() {  # HOST: the environment of a process on that host
   local h=$1
   printf '%s\n' "FLOCKTRACK_DDS_INTERFACE=$(mh_addr "$h")" "FLOCKTRACK_DDS_MULTICAST=0"
-  if [ "$VENDOR" = fastdds ]; then
+  if [ "$VENDOR" = fastdds ] && [ "$FASTDDS_DISCOVERY" = peers ]; then
+    mkdir -p "$WORK/locks-$h"
+    printf '%s\n' "FLOCKTRACK_DDS_PEERS=$peers" "FLOCKTRACK_FASTDDS_TUNING=id_dir=$WORK/locks-$h"
+  elif [ "$VENDOR" = fastdds ]; then
     mkdir -p "$WORK/locks-$h"
     printf '%s\n' "FLOCKTRACK_FASTDDS_DISCOVERY_SERVER=$MH_ADDR_w:$DS_PORT" \
       "FLOCKTRACK_FASTDDS_TUNING=id_dir=$WORK/locks-$h"
@@ -91,7 +98,7 @@ DS_PORT=$((7400 + 700 * DOMAIN + 698))
 : >"$WORK/wire.csv"
 mh_wire_counters "$WORK/wire.csv" before
 
-if [ "$VENDOR" = fastdds ]; then
+if [ "$VENDOR" = fastdds ] && [ "$FASTDDS_DISCOVERY" = server ]; then
   # The world host's discovery server: UDPv4 on its address only, no SHM.
   cat >"$WORK/ds.xml" <<EOF
 <?xml version="1.0" encoding="UTF-8"?>
