@@ -14,6 +14,7 @@ function(flocktrack_security_test name script timeout)
 endfunction()
 
 flocktrack_security_test(process.security.pki_init pki_init.sh 120)
+flocktrack_security_test(process.security.errors secure_errors.sh 120 52 ${FLOCKTRACK_BACKENDS})
 set(security_domain 46)
 foreach(b IN LISTS FLOCKTRACK_BACKENDS)
   math(EXPR security_domain "${security_domain} + 1")
