@@ -1,66 +1,60 @@
 #include "flocktrack/transport/serialized_size.hpp"
 
 #include <string>
+#include <type_traits>
+
+#include "flocktrack/transport/message_fields.hpp"
 
 namespace flocktrack::transport {
 namespace {
 
 // Accumulates an XCDR1 stream: each primitive is aligned to its own size
 // (at most 8), relative to the start of the body after the 4-byte
-// encapsulation header.
+// encapsulation header. A nested @final struct adds no header of its own.
 class CdrSize {
  public:
-  CdrSize& prim(std::uint64_t size) {
-    body_ = (body_ + size - 1) / size * size + size;
-    return *this;
+  template <class T>
+    requires std::is_arithmetic_v<T> || std::is_enum_v<T>
+  void add(const T&) {
+    prim(sizeof(T));
   }
-  CdrSize& doubles(int count) {
-    for (int i = 0; i < count; ++i) prim(8);
-    return *this;
+  void add(const Vec3& v) {
+    for (double x : v) add(x);
   }
-  CdrSize& string(const std::string& s) {
-    prim(4);                  // length, including the terminating NUL
-    body_ += s.size() + 1;    // chars are 1-byte aligned
-    return *this;
+  void add(const std::string& s) {
+    prim(4);                // length, including the terminating NUL
+    body_ += s.size() + 1;  // chars are 1-byte aligned
   }
+  void add(const StepLoad& m);
   std::uint64_t total() const { return 4 + body_; }
 
  private:
+  void prim(std::uint64_t size) { body_ = (body_ + size - 1) / size * size + size; }
   std::uint64_t body_ = 0;
 };
 
+#define FLOCKTRACK_ADD_FIELD(f) add(m.f);
+void CdrSize::add(const StepLoad& m) { FLOCKTRACK_STEP_LOAD_FIELDS(FLOCKTRACK_ADD_FIELD) }
+#undef FLOCKTRACK_ADD_FIELD
+
 }  // namespace
 
-std::uint64_t serialized_size(const JoinRequest& m) {
-  return CdrSize().prim(8).prim(4).string(m.host).total();
-}
-
-std::uint64_t serialized_size(const Assignment&) { return CdrSize().prim(8).prim(4).total(); }
-
-std::uint64_t serialized_size(const RunConfig& m) {
-  return CdrSize().prim(8).string(m.scenario_text).string(m.law).prim(4).total();
-}
-
-std::uint64_t serialized_size(const RunStatus& m) {
-  return CdrSize().prim(8).prim(1).prim(4).string(m.reason).total();
-}
-
-std::uint64_t serialized_size(const Body&) {
-  return CdrSize().prim(4).prim(4).doubles(1 + 4 * 3).prim(4).prim(4).total();
-}
-
-std::uint64_t serialized_size(const NeighborState&) {
-  return CdrSize().prim(4).prim(4).doubles(4 * 3).prim(4).total();
-}
-
-std::uint64_t serialized_size(const Control&) {
-  CdrSize s;
-  s.prim(4).prim(4).doubles(3).prim(4).prim(8);
-  // StepLoad, inlined: @final structs add no header.
-  s.prim(4).prim(4).prim(8).prim(4).prim(8).prim(4).prim(4);
-  return s.total();
-}
-
-std::uint64_t serialized_size(const TargetSample&) { return CdrSize().prim(8).prim(4).doubles(1 + 2 * 3).total(); }
+#define FLOCKTRACK_ADD_FIELD(f) s.add(m.f);
+#define FLOCKTRACK_SIZE_OF(Type, FIELDS)             \
+  std::uint64_t serialized_size(const Type& m) {     \
+    CdrSize s;                                       \
+    FIELDS(FLOCKTRACK_ADD_FIELD)                     \
+    return s.total();                                \
+  }
+FLOCKTRACK_SIZE_OF(JoinRequest, FLOCKTRACK_JOIN_REQUEST_FIELDS)
+FLOCKTRACK_SIZE_OF(Assignment, FLOCKTRACK_ASSIGNMENT_FIELDS)
+FLOCKTRACK_SIZE_OF(RunConfig, FLOCKTRACK_RUN_CONFIG_FIELDS)
+FLOCKTRACK_SIZE_OF(RunStatus, FLOCKTRACK_RUN_STATUS_FIELDS)
+FLOCKTRACK_SIZE_OF(Body, FLOCKTRACK_BODY_FIELDS)
+FLOCKTRACK_SIZE_OF(NeighborState, FLOCKTRACK_NEIGHBOR_STATE_FIELDS)
+FLOCKTRACK_SIZE_OF(Control, FLOCKTRACK_CONTROL_FIELDS)
+FLOCKTRACK_SIZE_OF(TargetSample, FLOCKTRACK_TARGET_SAMPLE_FIELDS)
+#undef FLOCKTRACK_SIZE_OF
+#undef FLOCKTRACK_ADD_FIELD
 
 }  // namespace flocktrack::transport

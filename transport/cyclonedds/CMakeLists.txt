@@ -19,15 +19,19 @@ add_custom_command(
   DEPENDS ${flocktrack_idl}
   COMMENT "idlc: generating Cyclone DDS C types from flocktrack.idl"
   VERBATIM)
-# Generated code is not ours to warn about.
-set_source_files_properties(${gen_dir}/flocktrack.c PROPERTIES COMPILE_OPTIONS "-w")
+# Generated code builds without the project warnings (it is not ours).
+add_library(flocktrack_cyclonedds_types OBJECT ${gen_dir}/flocktrack.c ${gen_dir}/flocktrack.h)
+set_target_properties(flocktrack_cyclonedds_types PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(flocktrack_cyclonedds_types PUBLIC ${gen_dir})
+target_link_libraries(flocktrack_cyclonedds_types PUBLIC CycloneDDS::ddsc)
+target_compile_options(flocktrack_cyclonedds_types PRIVATE -w)
 
 add_library(flocktrack_cyclonedds
   src/cyclonedds_participant.cpp
   src/cyclonedds_config.cpp
   src/cyclonedds_security.cpp
   src/bind_pin.cpp
-  ${gen_dir}/flocktrack.c
+  $<TARGET_OBJECTS:flocktrack_cyclonedds_types>
 )
 add_library(flocktrack::cyclonedds ALIAS flocktrack_cyclonedds)
 target_include_directories(flocktrack_cyclonedds

@@ -7,8 +7,10 @@
 #include <cstdint>
 #include <string>
 #include <tuple>
+#include <type_traits>
 #include <vector>
 
+#include "flocktrack/transport/message_fields.hpp"
 #include "flocktrack/transport/messages.hpp"
 #include "flocktrack/transport/topics.hpp"
 
@@ -121,35 +123,25 @@ inline bool same(double a, double b) { return std::bit_cast<std::uint64_t>(a) ==
 inline bool same(const ft::Vec3& a, const ft::Vec3& b) {
   return same(a[0], b[0]) && same(a[1], b[1]) && same(a[2], b[2]);
 }
-inline bool equal(const ft::JoinRequest& a, const ft::JoinRequest& b) {
-  return a.token == b.token && a.pid == b.pid && a.host == b.host;
+inline bool same(ft::RunPhase a, ft::RunPhase b) { return a == b; }
+inline bool same(const std::string& a, const std::string& b) { return a == b; }
+template <class T>
+  requires std::is_integral_v<T>
+bool same(T a, T b) {
+  return a == b;
 }
-inline bool equal(const ft::Assignment& a, const ft::Assignment& b) { return a.token == b.token && a.id == b.id; }
-inline bool equal(const ft::RunConfig& a, const ft::RunConfig& b) {
-  return a.run_id == b.run_id && a.scenario_text == b.scenario_text && a.law == b.law && a.agents == b.agents;
-}
-inline bool equal(const ft::RunStatus& a, const ft::RunStatus& b) {
-  return a.run_id == b.run_id && a.phase == b.phase && a.step == b.step && a.reason == b.reason;
-}
-inline bool equal(const ft::Body& a, const ft::Body& b) {
-  return a.id == b.id && a.step == b.step && same(a.t, b.t) && same(a.q, b.q) && same(a.p, b.p) &&
-         same(a.target_q, b.target_q) && same(a.target_p, b.target_p) &&
-         a.expected_neighbours == b.expected_neighbours && a.alive == b.alive;
-}
-inline bool equal(const ft::NeighborState& a, const ft::NeighborState& b) {
-  return a.id == b.id && a.step == b.step && same(a.q, b.q) && same(a.p, b.p);
-}
-inline bool equal(const ft::Control& a, const ft::Control& b) {
-  const ft::StepLoad &x = a.load, &y = b.load;
-  return a.id == b.id && a.step == b.step && same(a.u, b.u) && a.neighbour_count == b.neighbour_count &&
-         a.neighbour_checksum == b.neighbour_checksum && x.state_rx_samples == y.state_rx_samples &&
-         x.state_rx_in_range == y.state_rx_in_range && x.rx_bytes == y.rx_bytes && x.tx_samples == y.tx_samples &&
-         x.tx_bytes == y.tx_bytes && x.discovery_events == y.discovery_events &&
-         x.rejected_samples == y.rejected_samples;
-}
-inline bool equal(const ft::TargetSample& a, const ft::TargetSample& b) {
-  return a.run_id == b.run_id && a.step == b.step && same(a.t, b.t) && same(a.q, b.q) && same(a.p, b.p);
-}
+inline bool same(const ft::StepLoad& a, const ft::StepLoad& b);
+
+// From the one field list of each message (message_fields.hpp): a field added
+// to a message is compared here without a word written.
+#define FLOCKTRACK_SAME_FIELD(f) &&same(a.f, b.f)
+#define FLOCKTRACK_EQUAL(Type, FIELDS) \
+  inline bool equal(const ft::Type& a, const ft::Type& b) { return true FIELDS(FLOCKTRACK_SAME_FIELD); }
+FLOCKTRACK_FOR_EACH_MESSAGE(FLOCKTRACK_EQUAL)
+#undef FLOCKTRACK_EQUAL
+#undef FLOCKTRACK_SAME_FIELD
+
+inline bool same(const ft::StepLoad& a, const ft::StepLoad& b) { return equal(a, b); }
 
 // A sample of each type with every field set to a value that tells a wrong
 // mapping apart: extremes, signs, -0.0, subnormals, non-ASCII and long strings.
@@ -179,7 +171,8 @@ inline ft::Body rich_sample() {
 }
 template <>
 inline ft::NeighborState rich_sample() {
-  return {-9, 4294967295u, {1.0 / 7, -1.0 / 9, 1e-310}, {123456.789, -0.5, 2.0}};
+  return {-9, 4294967295u, {1.0 / 7, -1.0 / 9, 1e-310}, {123456.789, -0.5, 2.0}, {-0.0, 4.9e-324, 1e300},
+          {-1.0 / 3, 2.5, -7.0}, -2147483647};
 }
 template <>
 inline ft::Control rich_sample() {

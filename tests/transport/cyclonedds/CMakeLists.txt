@@ -5,3 +5,10 @@ target_link_libraries(cyclonedds_participant_test PRIVATE flocktrack::cyclonedds
 gtest_discover_tests(cyclonedds_participant_test
   PROPERTIES LABELS process TIMEOUT 120
   DISCOVERY_TIMEOUT 30)
+
+# The mapping and serialized_size() against Cyclone's stream writer (no network).
+add_executable(cyclonedds_encoding_test cyclonedds_encoding_test.cpp)
+target_include_directories(cyclonedds_encoding_test PRIVATE ${PROJECT_SOURCE_DIR}/transport/cyclonedds/src)
+target_link_libraries(cyclonedds_encoding_test PRIVATE flocktrack_cyclonedds_types flocktrack::transport GTest::gtest_main
+                      flocktrack::options)
+gtest_discover_tests(cyclonedds_encoding_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 30)

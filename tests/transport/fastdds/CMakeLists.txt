@@ -6,3 +6,10 @@ gtest_discover_tests(fastdds_participant_test
   PROPERTIES LABELS process TIMEOUT 120
   DISCOVERY_TIMEOUT 30)
 
+
+# The mapping and serialized_size() against Fast DDS's encoder (no network).
+add_executable(fastdds_encoding_test fastdds_encoding_test.cpp)
+target_include_directories(fastdds_encoding_test PRIVATE ${PROJECT_SOURCE_DIR}/transport/fastdds/src)
+target_link_libraries(fastdds_encoding_test PRIVATE flocktrack_fastdds_types flocktrack::transport GTest::gtest_main
+                      flocktrack::options)
+gtest_discover_tests(fastdds_encoding_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 30)
