@@ -19,6 +19,7 @@
 #include <fastdds/dds/topic/TypeSupport.hpp>
 #include <fastdds/rtps/attributes/ServerAttributes.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
 
 #include <atomic>
@@ -417,6 +418,12 @@ dds::DomainParticipantQos participant_qos(const ParticipantConfig& config, const
   pq.transport().use_builtin_transports = false;
   pq.transport().user_transports.clear();
   pq.transport().user_transports.push_back(udp);
+  const bool shm = tuning.shm_kib > 0 && !iface.empty();
+  if (shm) {
+    auto mem = std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>();
+    mem->segment_size(static_cast<uint32_t>(tuning.shm_kib) * 1024u);
+    pq.transport().user_transports.push_back(mem);
+  }
 
   auto& wire = pq.wire_protocol();
   auto& builtin = wire.builtin;
@@ -436,7 +443,10 @@ dds::DomainParticipantQos participant_qos(const ParticipantConfig& config, const
     builtin.metatrafficUnicastLocatorList.clear();
     builtin.metatrafficUnicastLocatorList.push_back(udp_locator(bind, metatraffic_unicast_port(domain, index)));
     wire.default_unicast_locator_list.clear();
-    wire.default_unicast_locator_list.push_back(udp_locator(bind, user_unicast_port(domain, index)));
+    // With shared memory, Fast DDS makes the user locators itself: a UDP one
+    // on the allow-listed interface at this index's well-known port, and a
+    // shared-memory one it prefers for peers on this host.
+    if (!shm) wire.default_unicast_locator_list.push_back(udp_locator(bind, user_unicast_port(domain, index)));
   }
   builtin.metatrafficMulticastLocatorList.clear();
   if (config.multicast)

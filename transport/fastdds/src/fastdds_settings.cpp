@@ -74,6 +74,7 @@ Tuning Tuning::from_environment() {
     else if (k == "lock_ids") t.lock_ids = parse_bool(k, v);
     else if (k == "ds_sync_ms") t.ds_sync_ms = parse_int(k, v);
     else if (k == "id_dir") t.id_dir = v;
+    else if (k == "shm_kib") t.shm_kib = parse_int(k, v);
     else throw std::invalid_argument("FLOCKTRACK_FASTDDS_TUNING: unknown knob '" + k + "'");
   }
   return t;
@@ -84,7 +85,8 @@ std::string Tuning::describe() const {
   o << "lease=" << lease_s << ",announce=" << announce_s << ",init_count=" << init_count
     << ",init_period_ms=" << init_period_ms << ",rcvbuf=" << rcvbuf << ",sndbuf=" << sndbuf
     << ",peer_slack=" << peer_slack << ",hb_ms=" << hb_ms << ",nack_ms=" << nack_ms << ",hbresp_ms=" << hbresp_ms
-    << ",wlp=" << wlp << ",async=" << async << ",noack=" << noack << ",recreate=" << recreate << ",lock_ids=" << lock_ids << ",ds_sync_ms=" << ds_sync_ms;
+    << ",wlp=" << wlp << ",async=" << async << ",noack=" << noack << ",recreate=" << recreate << ",lock_ids=" << lock_ids << ",ds_sync_ms=" << ds_sync_ms
+    << ",shm_kib=" << shm_kib;
   return o.str();
 }
 

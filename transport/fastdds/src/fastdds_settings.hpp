@@ -34,6 +34,8 @@ struct Tuning {
                                    // Cyclone 0.10 ignores a remote endpoint's live partition change
   bool lock_ids = true;            // claim participant indices with lock files
   int ds_sync_ms = 250;            // discovery-server client sync period
+  int shm_kib = 0;                 // > 0: user data between participants of one host over shared
+                                   // memory segments of this size (discovery stays on UDP)
   std::string id_dir;              // lock file directory, default default_lock_dir()
 
   static Tuning from_environment();  // throws std::invalid_argument on a bad knob
