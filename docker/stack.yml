@@ -36,6 +36,7 @@
 #   FT_DS_PORT   the server's port: 7400 + 700 * FT_DOMAIN + 698  [8098, domain 0]
 #   FT_SUBNET    the overlay's subnet                          [10.214.7.0/24]
 #   FT_JOIN_TIMEOUT  seconds the world and agents wait to join [120]
+#   FT_MAX_PARTICIPANTS  agents' --max-participants (Cyclone: indices probed per peer) [40]
 # On a multi-node swarm every node needs both images (a registry, or
 # docker save | docker load), the overlay's ports open between the nodes
 # (TCP 2377, TCP/UDP 7946, UDP 4789), and FT_RESULTS on the world's node.
