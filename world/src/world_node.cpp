@@ -176,10 +176,23 @@ class WorldSession {
 
   // ---- one lock-step step ---------------------------------------------------------
 
+  // One lock-step step: bodies out, controls in, judged against ground
+  // truth, then the physics advances and the step is recorded.
   Outcome step() {
     const int k = sim_->step_index();
     const auto step_start = Clock::now();
     const TargetState target = feed_ ? *feed_->at(k) : sim_->target_now();
+    StepState s = open_step(target, k);
+    if (collect(s, target, k) == Outcome::Ended) return Outcome::Ended;
+    if (await_target(k + 1) == Outcome::Ended) return Outcome::Ended;  // the metrics of step k + 1 need it
+    const int misses = judge_controls(s, k);
+    if (advance(s, k) == Outcome::Ended) return Outcome::Ended;
+    record_step(misses, step_start, k);
+    return Outcome::Continue;
+  }
+
+  // The step's ground truth and bookkeeping; every agent's body sent once.
+  StepState open_step(const TargetState& target, int k) {
     StepState s;
     s.agents.assign(sim_->agents().begin(), sim_->agents().end());
     s.truth = step_truth(sim_->model(), s.agents, sim_->neighbours(), target, sim_->com_estimates());
@@ -196,13 +209,13 @@ class WorldSession {
       send_body(s, static_cast<int>(i), target, k);
       s.resend[i].restart(Clock::now());
     }
+    return s;
+  }
 
-    if (collect(s, target, k) == Outcome::Ended) return Outcome::Ended;
-    if (await_target(k + 1) == Outcome::Ended) return Outcome::Ended;  // the metrics of step k + 1 need it
-
-    // Recall against ground truth, load, drops.
+  // Recall against ground truth and the step's load; returns the misses.
+  int judge_controls(const StepState& s, int k) {
     int misses = 0;
-    for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t i = 0; i < s.agents.size(); ++i) {
       if (!s.control[i]) continue;
       const Control& c = *s.control[i];
       if (c.neighbour_count != s.truth.neighbour_count[i] || c.neighbour_checksum != s.truth.neighbour_checksum[i]) {
@@ -217,9 +230,13 @@ class WorldSession {
     const auto now_counters = p_.counters().snapshot();
     load_->end_step(k, now_counters - world_counters_);
     world_counters_ = now_counters;
+    return misses;
+  }
 
+  // Agents without a control this step are dropped; the rest move.
+  Outcome advance(const StepState& s, int k) {
     std::vector<Vec> u;
-    for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t i = 0; i < s.agents.size(); ++i) {
       if (s.control[i]) {
         u.push_back(Vec(s.control[i]->u[0], s.control[i]->u[1], s.control[i]->u[2]));
         continue;
@@ -241,7 +258,10 @@ class WorldSession {
       spdlog::error("world: {}", reason_);
       return Outcome::Ended;
     }
+    return Outcome::Continue;
+  }
 
+  void record_step(int misses, Clock::time_point step_start, int k) {
     io::StepExtras extras;
     extras.alive = static_cast<int>(sim_->agents().size());
     extras.neighbour_misses = misses;
@@ -253,7 +273,6 @@ class WorldSession {
                            sim_->agents(), extras);
     print_line("progress " + std::to_string(sim_->step_index()) + " " + std::to_string(scenario_.steps) + " " +
                std::to_string(sim_->agents().size()));
-    return Outcome::Continue;
   }
 
   void send_body(StepState& s, int i, const TargetState& target, int k) {
