@@ -13,9 +13,12 @@ DOMAIN=$1 DDS=$2 AGENTS=${3:-30} STEPS=${4:-300} LAW=${5:-single}
 fresh_work
 make_store "$AGENTS"
 secure_sim "$LAW" "$AGENTS" "$STEPS"
-# The domain's slice of ports (domain_ports.hpp: base 7400, gain 700).
+# Datagrams *to* the domain's slice of ports (domain_ports.hpp: base 7400,
+# gain 700), where every participant of the run listens: all of the run's
+# traffic. Not "portrange": other runs' sockets on ephemeral ports that fall
+# into the slice send from it (seen: a domain-77 agent sending from 40477).
 lo_port=$((7400 + 700 * DOMAIN)) hi_port=$((7400 + 700 * DOMAIN + 699))
-tcpdump -i lo -n -p -w "$WORK/wire.pcap" "udp portrange $lo_port-$hi_port" 2> "$WORK/tcpdump.err" &
+tcpdump -i lo -n -p -w "$WORK/wire.pcap" "udp dst portrange $lo_port-$hi_port" 2> "$WORK/tcpdump.err" &
 capture=$!
 trap 'kill $capture 2>/dev/null || true' EXIT
 sleep 1
