@@ -45,8 +45,9 @@ class Renewal {
   Clock::time_point at_ = Clock::now() + std::chrono::seconds(2);
 };
 
-// How a wait ended. Ended: the world finished the run or we were asked to
-// stop (exit 0). Failed: `Session::failure_` says why (exit 1).
+// How a wait ended. Ended: the world completed the run or we were asked to
+// stop (exit 0). Failed: `Session::failure_` says why, e.g. the world
+// aborted the run (exit 1).
 enum class Wait { Ready, Ended, Failed };
 
 class Session {
@@ -286,6 +287,8 @@ class Session {
         continue;
       }
       world_seen_ = Clock::now();
+      if (s.phase == RunPhase::Aborted && !stop_.load())  // a run that did not complete is no success
+        return fail("the world aborted the run" + (s.reason.empty() ? std::string() : ": " + s.reason));
       if (s.phase != RunPhase::Running) ended_ = true;
     }
     if (ended_ || stop_.load()) return Wait::Ended;

@@ -27,6 +27,7 @@ foreach(b IN LISTS FLOCKTRACK_BACKENDS)
   flocktrack_process_test(process.faults.world_killed.${b} world_killed.sh process 600 ${silent} ${b} 4)
   flocktrack_process_test(process.faults.agent_revoked.${b} agent_revoked.sh process 600 79 ${b} 8)
   flocktrack_process_test(process.faults.foreign_world.${b} foreign_world.sh process 600 69 ${b})
+  flocktrack_process_test(process.faults.world_aborted.${b} world_aborted.sh process 300 69 ${b})
 endforeach()
 # process.agent_killed (CMakeLists.txt, domain 62) is the Fast DDS one.
 if("cyclonedds" IN_LIST FLOCKTRACK_BACKENDS)
