@@ -71,7 +71,7 @@ class RunRecorder {
   bool is_snapshot_step(int step) const;
 
   std::filesystem::path dir_;
-  const Scenario& scenario_;
+  const Scenario scenario_;  // a copy: no caller's scenario has to outlive the recorder
   Law law_;
   RecorderOptions options_;
   AppendFile metrics_;

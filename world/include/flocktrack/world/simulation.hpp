@@ -69,7 +69,7 @@ class Simulation {
   // Throws StateDiverged naming the first agent of `state` out of bounds.
   static void check_bounds(std::span<const AgentState> state, int step);
 
-  const io::Scenario& scenario_;
+  const io::Scenario scenario_;  // a copy: no caller's scenario has to outlive the engine
   FlockModel model_;
   std::vector<AgentState> agents_;
   NeighbourGrid grid_;

@@ -68,7 +68,7 @@ class WorldNode {
 
  private:
   transport::Participant& participant_;
-  const io::Scenario& scenario_;
+  const io::Scenario scenario_;
   WorldOptions options_;
 };
 
