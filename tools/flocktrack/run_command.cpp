@@ -145,8 +145,8 @@ std::optional<double> json_number(const std::string& json, const std::string& ke
   }
 }
 
-// A launcher fault: K agents at simulated time T (kill), stopped for D wall
-// seconds (pause).
+// A launcher fault: K agents at simulated time T (kill, join), stopped for D
+// wall seconds (pause).
 struct Fault {
   int count = 0;
   double at_s = 0.0;
@@ -154,8 +154,10 @@ struct Fault {
   bool done = false;
 };
 
-// "K@T" (kill) or "K@T,D" (pause); throws io::UsageError naming the value.
-Fault parse_fault(const std::string& option, const std::string& text, bool with_duration, int agents, double end_s) {
+// "K@T" (kill, join) or "K@T,D" (pause), 1 <= K <= max_count; throws
+// io::UsageError naming the value.
+Fault parse_fault(const std::string& option, const std::string& text, bool with_duration, int max_count,
+                  const std::string& count_why, double end_s) {
   const std::string form = with_duration ? "K@T,D" : "K@T";
   const auto at = text.find('@');
   const auto comma = text.find(',');
@@ -177,8 +179,8 @@ Fault parse_fault(const std::string& option, const std::string& text, bool with_
     throw io::UsageError("--" + option + " takes " + form + " (agents @ simulated seconds" +
                          (with_duration ? ", wall seconds stopped" : "") + "), got '" + text + "'");
   }
-  if (f.count < 1 || f.count >= agents)
-    throw io::UsageError("--" + option + " " + text + ": K must be 1.." + std::to_string(agents - 1) + " (one agent must stay)");
+  if (f.count < 1 || f.count > max_count)
+    throw io::UsageError("--" + option + " " + text + ": K must be 1.." + std::to_string(max_count) + count_why);
   if (!(f.at_s >= 0.0 && f.at_s < end_s))
     throw io::UsageError("--" + option + " " + text + ": T must be within the run, 0 <= T < " + (std::ostringstream() << end_s).str() + " s");
   if (with_duration && !(f.duration_s > 0.0 && f.duration_s <= 3600.0))
@@ -331,6 +333,8 @@ int run_command(int argc, const char* const* argv, const char*) {
       .option("control-hz", "H", "realtime: control rate in simulated Hz (1/dt must be a multiple of it)", "50")
       .option("max-state-age", "MS", "realtime: agents use no neighbour state older than this (simulated ms)", "100")
       .option("kill", "K@T", "SIGKILL K agents (the highest ids) at simulated time T seconds")
+      .option("join", "K@T", "realtime: start K more agent processes at simulated time T s; the world gives them "
+                             "the next ids and places them at the flock's rear")
       .option("pause", "K@T,D", "SIGSTOP K agents (the highest ids not killed) at simulated time T for D wall seconds")
       .option("loss", "P", "drop P (0..1) of every UDP datagram, in a network namespace the launcher creates "
                            "(needs root and iptables; the host's interfaces are not touched)")
@@ -344,7 +348,8 @@ int run_command(int argc, const char* const* argv, const char*) {
   std::vector<std::string> world_args;
   std::optional<transport::DomainLease> lease;  // held until every child has exited
   std::string mode;
-  std::optional<Fault> kill_fault, pause_fault;
+  std::optional<Fault> kill_fault, pause_fault, join_fault;
+  int late = 0;  // --join's K
   double loss = 0.0;
   std::optional<DelaySpec> delay;
   double time_scale = 1.0;
@@ -412,8 +417,22 @@ int run_command(int argc, const char* const* argv, const char*) {
                                            cl.get("control-hz")});
     }
     const double end_s = scenario.steps * scenario.dt;
-    if (auto k = cl.get_optional("kill")) kill_fault = parse_fault("kill", *k, false, agents, end_s);
-    if (auto p = cl.get_optional("pause")) pause_fault = parse_fault("pause", *p, true, agents, end_s);
+    const std::string one_stays = " (one agent must stay)";
+    if (auto k = cl.get_optional("kill")) kill_fault = parse_fault("kill", *k, false, agents - 1, one_stays, end_s);
+    if (auto p = cl.get_optional("pause")) pause_fault = parse_fault("pause", *p, true, agents - 1, one_stays, end_s);
+    if (auto j = cl.get_optional("join")) {
+      if (mode != "realtime")
+        throw io::UsageError("--join works in --mode realtime only: a lock-step run must equal flocktrack sim bit "
+                             "for bit, and sim has no joins (docs/realtime.md)");
+      join_fault = parse_fault("join", *j, false, 10000 - agents, " (at most 10000 agents in all)", end_s);
+      if (join_fault->at_s <= 0.0) throw io::UsageError("--join " + *j + ": T must be > 0 (at 0, use --agents)");
+      late = join_fault->count;
+      if (const std::string e = transport::domain_ports::plan_error(domain, agents + late + 10); !e.empty())
+        throw io::UsageError(e);
+      const auto mp = std::find(world_args.begin(), world_args.end(), "--max-participants");
+      *(mp + 1) = std::to_string(agents + late + 10);
+      world_args.insert(world_args.end(), {"--late-joins", std::to_string(late)});
+    }
     if (kill_fault && pause_fault && kill_fault->count + pause_fault->count >= agents)
       throw io::UsageError("--kill and --pause together must leave one agent running");
     if (auto p = cl.get_optional("loss")) {
@@ -520,6 +539,20 @@ int run_command(int argc, const char* const* argv, const char*) {
     }
     std::cerr << "flocktrack run: " << joined << " of " << agents << " agents joined\n";
   };
+  // Agent process i (0.., joiners from `agents` on): its log and stats are agent-<i>.*.
+  auto spawn_agent = [&](int i) {
+    const std::string vendor = agent_dds[i % agent_dds.size()];
+    std::vector<std::string> args = {sibling("flocktrack-agent").string(), "--dds", vendor, "--domain",
+                                     std::to_string(domain), "--max-participants", std::to_string(agents + late + 10),
+                                     "--join-timeout", cl.get("join-timeout")};
+    if (auto cells = cl.get_optional("cells")) args.insert(args.end(), {"--cells", *cells});
+    if (mode == "realtime")
+      args.insert(args.end(), {"--mode", "realtime", "--time-scale", cl.get("time-scale"), "--control-hz",
+                               cl.get("control-hz"), "--max-state-age", cl.get("max-state-age"), "--stats",
+                               (logs / ("agent-" + std::to_string(i) + ".stats")).string()});
+    children.push_back({spawn(args, logs / ("agent-" + std::to_string(i) + ".log"), -1), "agent-" + std::to_string(i)});
+    if (stagger_ms > 0) std::this_thread::sleep_for(std::chrono::milliseconds(stagger_ms));
+  };
   const auto start = Clock::now();
   std::cerr << "flocktrack run: " << agents << " agents, " << law << ", " << dds << " on domain " << domain
             << ", logs in " << logs.string() << "\n";
@@ -529,17 +562,7 @@ int run_command(int argc, const char* const* argv, const char*) {
     const int wave = static_cast<int>(cl.get_int("wave", 0, 10000));
     for (int i = 0; i < agents && !stop.load(); ++i) {
       if (wave > 0 && i > 0 && i % wave == 0) wait_for_joins(i);
-      const std::string vendor = agent_dds[i % agent_dds.size()];
-      std::vector<std::string> args = {sibling("flocktrack-agent").string(), "--dds", vendor, "--domain",
-                                       std::to_string(domain), "--max-participants", std::to_string(agents + 10),
-                                       "--join-timeout", cl.get("join-timeout")};
-      if (auto cells = cl.get_optional("cells")) args.insert(args.end(), {"--cells", *cells});
-      if (mode == "realtime")
-        args.insert(args.end(), {"--mode", "realtime", "--time-scale", cl.get("time-scale"), "--control-hz",
-                                 cl.get("control-hz"), "--max-state-age", cl.get("max-state-age"), "--stats",
-                                 (logs / ("agent-" + std::to_string(i) + ".stats")).string()});
-      children.push_back({spawn(args, logs / ("agent-" + std::to_string(i) + ".log"), -1), "agent-" + std::to_string(i)});
-      if (stagger_ms > 0) std::this_thread::sleep_for(std::chrono::milliseconds(stagger_ms));
+      spawn_agent(i);
     }
   } catch (const std::exception& e) {
     std::cerr << "flocktrack run: " << e.what() << "\n";
@@ -565,7 +588,7 @@ int run_command(int argc, const char* const* argv, const char*) {
     }
   };
   write_pids();
-  bool pids_complete = false;
+  std::size_t ids_written = 0;  // pids.txt is rewritten whenever the world names another agent
 
   // Faults: victims are the highest ids still running and not yet faulted.
   std::vector<int> killed, paused;
@@ -584,8 +607,18 @@ int run_command(int argc, const char* const* argv, const char*) {
     by_id.resize(std::min<std::size_t>(by_id.size(), static_cast<std::size_t>(count)));
     return by_id;
   };
+  std::vector<pid_t> joiner_pids;
   auto apply_faults = [&](int step) {
     const double t = step * scenario.dt;
+    if (join_fault && !join_fault->done && t >= join_fault->at_s) {
+      join_fault->done = true;
+      std::cerr << "\nflocktrack run: starting " << join_fault->count << " joining agents at step " << step << "\n";
+      for (int j = 0; j < join_fault->count; ++j) {
+        spawn_agent(agents + j);
+        joiner_pids.push_back(children.back().pid);
+      }
+      write_pids();
+    }
     if (kill_fault && !kill_fault->done && t >= kill_fault->at_s) {
       kill_fault->done = true;
       for (const auto& [id, pid] : victims(kill_fault->count)) {
@@ -640,9 +673,9 @@ int run_command(int argc, const char* const* argv, const char*) {
       apply_faults(step);
     });
     resume_due();
-    if (!pids_complete && joined == agents) {
+    if (id_of_pid.size() != ids_written) {
       write_pids();
-      pids_complete = true;
+      ids_written = id_of_pid.size();
     }
     reap(children);
   }
@@ -674,15 +707,23 @@ int run_command(int argc, const char* const* argv, const char*) {
   stop_delay_queue(delay_queue);
   // The run's mode and faults, for every run (the world knows neither the
   // launcher's faults nor the agents' state ages).
+  // The joiners' ids, as the world gave them ("joined ... <id> <pid>" lines).
+  std::vector<int> joined_ids;
+  for (const pid_t pid : joiner_pids)
+    if (const auto it = id_of_pid.find(pid); it != id_of_pid.end()) joined_ids.push_back(it->second);
+  std::sort(joined_ids.begin(), joined_ids.end());
+  if (join_fault && joined_ids.size() != static_cast<std::size_t>(late))
+    std::cerr << "flocktrack run: only " << joined_ids.size() << " of " << late << " joining agents got an id\n";
+  write_pids();
   std::vector<std::pair<std::string, std::string>> fields = {
                       {"mode", "\"" + mode + "\""},
-                      {"state_age_ms_p95", mode == "realtime" ? merged_state_age_p95(logs, agents) : "null"},
+                      {"state_age_ms_p95", mode == "realtime" ? merged_state_age_p95(logs, agents + late) : "null"},
                       {"loss", io::JsonObject::format_number(loss)},
                       {"delay_ms", io::JsonObject::format_number(delay ? delay->delay_ms : 0.0)},
                       {"jitter_ms", io::JsonObject::format_number(delay ? delay->jitter_ms : 0.0)},
                       {"killed", json_ids(killed)},
                       {"paused", json_ids(paused)},
-                      {"joined", "[]"}};
+                      {"joined", json_ids(joined_ids)}};
   if (delay)  // what the holding process did (logs/delay.txt), e.g. delay_queued, delay_released
     for (auto& f : stats_fields(logs / "delay.txt", "delay_"))
       if (f.first != "delay_delay_ms" && f.first != "delay_jitter_ms") fields.push_back(std::move(f));

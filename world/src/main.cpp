@@ -38,6 +38,8 @@ int main(int argc, char** argv) {
                               "wall clock, holding each agent's newest control", "lockstep")
       .option("control-hz", "H", "realtime: bodies (and so controls) per simulated second; 1/dt must be a multiple", "50")
       .option("time-scale", "S", "realtime: simulated seconds per wall second (0.1: ten times slower)", "1")
+      .option("late-joins", "K", "realtime: admit up to K more agents once the run has started (they start at the "
+                                 "flock's rear); lock-step refuses late joins", "0")
       .flag("target-from-topic", "lockstep: take the target's state from the ft_target topic (written by another "
                                  "program, e.g. `flocktrack target`) instead of the scenario's motion")
       .option("target-timeout", "SECONDS", "--target-from-topic: end the run when a step's target sample has not "
@@ -91,6 +93,10 @@ int main(int argc, char** argv) {
     realtime.time_scale = cl.get_double("time-scale");
     if (!(realtime.time_scale > 0.0 && realtime.time_scale <= 1000.0))
       throw io::UsageError("--time-scale must be > 0 and <= 1000, got " + cl.get("time-scale"));
+    realtime.late_joins = static_cast<int>(cl.get_int("late-joins", 0, 10000));
+    if (realtime.late_joins > 0 && !realtime_mode)
+      throw io::UsageError("--late-joins works in --mode realtime only: a lock-step run is checked bit for bit "
+                           "against flocktrack sim, which has no joins");
     if (realtime_mode) {
       try {
         world::body_every_steps(realtime.control_hz, scenario->dt);

@@ -18,6 +18,7 @@
 #include "flocktrack/world/agent_liveness.hpp"
 #include "flocktrack/world/load_accounting.hpp"
 #include "flocktrack/world/simulation.hpp"
+#include "flocktrack/target/motion.hpp"
 
 namespace flocktrack::world {
 
@@ -32,6 +33,32 @@ int body_every_steps(double control_hz, double dt) {
     throw std::invalid_argument(why.str());
   }
   return static_cast<int>(whole);
+}
+
+AgentState rear_join_state(std::span<const AgentState> flock, const TargetState& target, double spacing, int id,
+                           int slot) {
+  if (flock.empty()) throw std::invalid_argument("rear_join_state: an empty flock has no rear");
+  Vec centre = Vec::Zero(), velocity = Vec::Zero();
+  for (const AgentState& a : flock) {
+    centre += a.q;
+    velocity += a.p;
+  }
+  centre /= static_cast<double>(flock.size());
+  velocity /= static_cast<double>(flock.size());
+  constexpr double kAtRest = 1e-9;  // m/s
+  Vec heading = velocity.norm() > kAtRest ? velocity : target.p.norm() > kAtRest ? target.p : Vec(1.0, 0.0, 0.0);
+  heading.normalize();
+  Vec side(-heading.y(), heading.x(), 0.0);
+  if (side.norm() < 1e-9) side = Vec(0.0, 1.0, 0.0);
+  side.normalize();
+  double rear = 0.0;  // how far the rearmost agent is behind the centre
+  for (const AgentState& a : flock) rear = std::max(rear, -(a.q - centre).dot(heading));
+  const int offset = slot == 0 ? 0 : (slot % 2 == 1 ? (slot + 1) / 2 : -(slot / 2));
+  AgentState s;
+  s.id = id;
+  s.q = centre - heading * (rear + spacing) + side * (offset * spacing);
+  s.p = velocity;
+  return s;
 }
 
 namespace {
@@ -60,6 +87,20 @@ struct Slot {
   bool fresh = false;             // a new control since the last body
   Clock::time_point last_control;  // wall time of the newest control (or of the first body)
   bool dropped = false;
+  int joined_at = -1;              // the step a late joiner entered the flock (-1: joined before the start)
+  bool first_control_logged = false;
+};
+
+// The scenario's target, `offset` seconds later: the target of a Simulation
+// rebuilt mid-run (its clock starts at 0 again).
+class ShiftedMotion final : public target::Motion {
+ public:
+  ShiftedMotion(std::shared_ptr<const target::Motion> base, double offset) : base_(std::move(base)), offset_(offset) {}
+  Vec position(double t) const override { return base_->position(t + offset_); }
+
+ private:
+  std::shared_ptr<const target::Motion> base_;
+  double offset_;
 };
 
 class RealtimeSession {
@@ -79,12 +120,16 @@ class RealtimeSession {
     }
     stepping_start_ = Clock::now();
     world_counters_ = p_.counters().snapshot();
-    while (sim_->step_index() < scenario_.steps && step() == Ok) {}
+    while (step_index() < scenario_.steps && step() == Ok) {}
     return finish();
   }
 
  private:
   enum Outcome { Ok, Ended };
+
+  // The run's step and time: the Simulation counts from the last join (see add_late_agent).
+  int step_index() const { return first_step_ + sim_->step_index(); }
+  double sim_time() const { return step_index() * scenario_.dt; }
 
   // ---- joining (as in lock-step) ----------------------------------------------------
 
@@ -122,9 +167,11 @@ class RealtimeSession {
 
   void admit(const transport::JoinRequest& j) {
     if (tokens_.count(j.token)) return;
-    if (static_cast<int>(slots_.size()) >= n_) {
+    const int capacity = n_ + (sim_ ? rt_.late_joins : 0);
+    if (static_cast<int>(slots_.size()) >= capacity) {
       if (refused_.insert(j.token).second)
-        spdlog::warn("world: refused a join request from pid {} on {}: all {} slots are taken", j.pid, j.host, n_);
+        spdlog::warn("world: refused a join request from pid {} on {}: all {} slots are taken{}", j.pid, j.host,
+                     capacity, sim_ ? "" : " (late joins are admitted only once the run has started)");
       return;
     }
     const int id = static_cast<int>(slots_.size());
@@ -136,10 +183,55 @@ class RealtimeSession {
     slot.local = find_local_agent(j.pid, j.host);
     slot.body_writer = p_.create_writer<Body>({}, transport::body_subtopic(id));
     slots_.push_back(std::move(slot));
+    if (sim_ && !add_late_agent(id)) {
+      slots_.pop_back();
+      tokens_.erase(j.token);
+      refused_.insert(j.token);
+      return;
+    }
     assignment_writer_->write({j.token, id});
     spdlog::info("world: agent pid {} on {} is id {} ({}/{})", j.pid, j.host, id, id + 1, n_);
     print_line("joined " + std::to_string(id + 1) + " " + std::to_string(n_) + " " + std::to_string(id) + " " +
                std::to_string(j.pid));
+  }
+
+  // A late joiner enters the flock at the rear (rear_join_state). The
+  // Simulation has no add_agent: it is rebuilt from the current state, its
+  // target shifted by the steps taken, and counts steps from here
+  // (first_step_). False (and logged) if the new state is refused.
+  bool add_late_agent(int id) {
+    const int k = step_index();
+    std::vector<AgentState> flock(sim_->agents().begin(), sim_->agents().end());
+    const AgentState joiner = rear_join_state(flock, sim_->target_now(), scenario_.params.d, id, late_batch_index(k));
+    flock.push_back(joiner);
+    auto shifted = std::make_unique<io::Scenario>(scenario_);
+    shifted->target = std::make_shared<ShiftedMotion>(scenario_.target, k * scenario_.dt);
+    try {
+      Simulation rebuilt(*shifted, options_.law, flock);
+      sim_.reset();
+      sim_.emplace(std::move(rebuilt));
+    } catch (const std::exception& e) {
+      spdlog::error("world: cannot add late agent {} at step {}: {}", id, k, e.what());
+      return false;
+    }
+    first_step_ = k;
+    scenarios_.push_back(std::move(shifted));
+    slots_[id].last_control = Clock::now();
+    slots_[id].joined_at = k;
+    joined_late_.push_back(id);
+    spdlog::warn("world: agent {} joined late at step {}, placed at the flock's rear: q = [{:.3f}, {:.3f}, {:.3f}], "
+                 "p = [{:.3f}, {:.3f}, {:.3f}]", id, k, joiner.q.x(), joiner.q.y(), joiner.q.z(), joiner.p.x(),
+                 joiner.p.y(), joiner.p.z());
+    return true;
+  }
+
+  // Joiners of the same step stand side by side: the j-th of that step.
+  int late_batch_index(int k) {
+    if (k != batch_step_) {
+      batch_step_ = k;
+      batch_count_ = 0;
+    }
+    return batch_count_++;
   }
 
   Outcome start_simulation() {
@@ -169,7 +261,7 @@ class RealtimeSession {
   // ---- one step on the wall clock ---------------------------------------------------------
 
   Outcome step() {
-    const int k = sim_->step_index();
+    const int k = step_index();
     const auto due = stepping_start_ + std::chrono::duration_cast<Clock::duration>(
                                            std::chrono::duration<double>(k * scenario_.dt / rt_.time_scale));
     // Until the step is due: take controls, watch liveness.
@@ -209,10 +301,10 @@ class RealtimeSession {
     io::StepExtras extras;
     extras.alive = static_cast<int>(sim_->agents().size());
     extras.step_wall_s = seconds_since(step_start);
-    recorder_->record_step(sim_->step_index(), sim_->time(), sim_->metrics(),
-                           scenario_.target->position(sim_->time()), sim_->agents(), extras);
-    if (sim_->step_index() % body_every_ == 0 || sim_->step_index() == scenario_.steps)
-      print_line("progress " + std::to_string(sim_->step_index()) + " " + std::to_string(scenario_.steps) + " " +
+    recorder_->record_step(step_index(), sim_time(), sim_->metrics(),
+                           scenario_.target->position(sim_time()), sim_->agents(), extras);
+    if (step_index() % body_every_ == 0 || step_index() == scenario_.steps)
+      print_line("progress " + std::to_string(step_index()) + " " + std::to_string(scenario_.steps) + " " +
                  std::to_string(sim_->agents().size()));
     return Ok;
   }
@@ -237,7 +329,7 @@ class RealtimeSession {
       Body b;
       b.id = a.id;
       b.step = static_cast<std::uint32_t>(k);
-      b.t = sim_->time();
+      b.t = sim_time();
       b.q = to_vec3(a.q);
       b.p = to_vec3(a.p);
       b.target_q = to_vec3(target.q);
@@ -248,7 +340,7 @@ class RealtimeSession {
     }
     const double tick_recall = tick_recall_n_ ? tick_recall_sum_ / tick_recall_n_ : std::nan("");
     char line[200];
-    std::snprintf(line, sizeof line, "%d,%.17g,%zu,%d,%d,%.6g,%.3f\n", k, sim_->time(), agents.size(), fresh, missed,
+    std::snprintf(line, sizeof line, "%d,%.17g,%zu,%d,%d,%.6g,%.3f\n", k, sim_time(), agents.size(), fresh, missed,
                   tick_recall, lag_ms);
     realtime_csv_->append(line);
     tick_recall_sum_ = 0;
@@ -273,19 +365,23 @@ class RealtimeSession {
         continue;
       }
       if (slot.held && c.step <= slot.held->step) continue;  // late or repeated
+      if (slot.joined_at >= 0 && !slot.first_control_logged) {
+        slot.first_control_logged = true;
+        spdlog::info("world: late agent {} sent its first control at step {}", c.id, k);
+      }
       slot.held = c;
       slot.fresh = true;
       slot.last_control = Clock::now();
       ++controls_received_;
       const auto t = truth_.find(c.step);
-      if (t != truth_.end() && t->second[c.id] > 0) {
+      if (t != truth_.end() && c.id < static_cast<int>(t->second.size()) && t->second[c.id] > 0) {
         const double recall = std::min(c.neighbour_count, t->second[c.id]) / static_cast<double>(t->second[c.id]);
         recall_sum_ += recall;
         ++recall_n_;
         tick_recall_sum_ += recall;
         ++tick_recall_n_;
       }
-      load_->add(c.load, t != truth_.end() ? t->second[c.id] : 0);
+      load_->add(c.load, t != truth_.end() && c.id < static_cast<int>(t->second.size()) ? t->second[c.id] : 0);
     }
   }
 
@@ -320,10 +416,10 @@ class RealtimeSession {
 
   Outcome housekeeping() {
     if (stop_.load()) {
-      reason_ = "stopped at step " + std::to_string(sim_ ? sim_->step_index() : 0);
+      reason_ = "stopped at step " + std::to_string(sim_ ? step_index() : 0);
       return Ended;
     }
-    heartbeat(sim_ ? sim_->step_index() : 0, false);
+    heartbeat(sim_ ? step_index() : 0, false);
     if (sim_) {
       late_joins_.clear();
       join_reader_->take(late_joins_);
@@ -364,9 +460,9 @@ class RealtimeSession {
   }
 
   int finish() {
-    const bool completed = sim_->step_index() >= scenario_.steps;
+    const bool completed = step_index() >= scenario_.steps;
     const double stepping_s = seconds_since(stepping_start_);
-    end_run(completed ? RunPhase::Done : RunPhase::Aborted, sim_->step_index());
+    end_run(completed ? RunPhase::Done : RunPhase::Aborted, step_index());
     io::JsonObject& extras = recorder_->summary_extras();
     extras.string("mode", "realtime");
     extras.number("time_scale", rt_.time_scale);
@@ -385,14 +481,17 @@ class RealtimeSession {
     for (std::size_t i = 0; i < dropped_.size(); ++i) dropped_json += (i ? ", " : "") + std::to_string(dropped_[i]);
     extras.raw("dropped_agents", dropped_json + "]");
     extras.integer("agents_final", static_cast<std::int64_t>(sim_->agents().size()));
+    std::string joined_json = "[";
+    for (std::size_t i = 0; i < joined_late_.size(); ++i) joined_json += (i ? ", " : "") + std::to_string(joined_late_[i]);
+    extras.raw("joined_late", joined_json + "]");
     extras.integer("join_requests_refused", static_cast<std::int64_t>(refused_.size()));
     extras.number("join_s", std::chrono::duration<double>(stepping_start_ - run_start_).count());
     extras.number("stepping_s", stepping_s);
-    extras.number("steps_per_s", sim_->step_index() / stepping_s);
+    extras.number("steps_per_s", step_index() / stepping_s);
     load_->write_summary(extras);
     recorder_->finish(sim_->agents(), completed, reason_, seconds_since(run_start_));
     spdlog::info("world: real-time run {} {} steps in {:.2f} s, recall {:.3f}, controls missed {}, dropped {}",
-                 completed ? "completed" : "stopped after", sim_->step_index(), stepping_s,
+                 completed ? "completed" : "stopped after", step_index(), stepping_s,
                  recall_n_ ? recall_sum_ / recall_n_ : 0.0, controls_missed_, dropped_.size());
     return completed ? 0 : 1;
   }
@@ -422,6 +521,10 @@ class RealtimeSession {
   std::map<std::uint32_t, std::vector<int>> truth_;  // body step -> true neighbour count by id
 
   std::optional<Simulation> sim_;
+  std::vector<std::unique_ptr<io::Scenario>> scenarios_;  // the rebuilt Simulations' (shifted targets)
+  int first_step_ = 0;                                    // the run's step at sim_'s step 0
+  int batch_step_ = -1, batch_count_ = 0;
+  std::vector<int> joined_late_;
   std::optional<io::RunRecorder> recorder_;
   std::optional<LoadAccounting> load_;
   std::optional<io::AppendFile> realtime_csv_;

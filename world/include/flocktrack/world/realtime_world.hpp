@@ -7,6 +7,9 @@
 //            and the target go out (best-effort, as in lock-step);
 //   controls each agent's newest control is held (zero-order hold) until a
 //            newer one arrives; an agent without one yet gets u = 0;
+//   joins    with late_joins > 0, up to that many agents may join the running
+//            flock (`flocktrack run --join K@T`); each gets the next id and
+//            starts at the flock's rear (rear_join_state);
 //   drops    an agent whose process is gone, or (local or not) without a new
 //            control for --agent-timeout, is dropped and its Assignment
 //            revoked: a paused agent's control is held until then.
@@ -18,6 +21,9 @@
 #pragma once
 
 #include <atomic>
+#include <span>
+
+#include "flocktrack/common/control_law.hpp"
 
 #include "flocktrack/world/world_node.hpp"
 
@@ -26,7 +32,18 @@ namespace flocktrack::world {
 struct RealtimeWorldOptions {
   double control_hz = 50.0;  // simulated time; must divide 1/dt into whole steps
   double time_scale = 1.0;   // simulated seconds per wall second
+  int late_joins = 0;        // agents admitted after the start (--join)
 };
+
+// Where an agent joining a running flock starts; the default (and, as no
+// scenario names another, the only) rule, "rear": behind the rearmost agent
+// along the flock's heading by `spacing` (the scenario's d), the `slot`-th
+// joiner of the same step offset sideways by (slot: 0, +1, -1, +2, ...)·spacing,
+// with the flock's mean velocity. Heading: the mean velocity, or if the
+// flock is at rest the target's velocity, else +x; sideways: its left normal
+// in the xy-plane (+y if the heading is along z). `flock` must not be empty.
+AgentState rear_join_state(std::span<const AgentState> flock, const TargetState& target, double spacing, int id,
+                           int slot);
 
 // Steps between bodies for `control_hz` at `dt`; throws std::invalid_argument
 // naming the values when 1 / (control_hz·dt) is not a whole number >= 1.
