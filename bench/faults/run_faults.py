@@ -112,6 +112,7 @@ def plot(rows, figures):
             if key == "loss":
                 for ax in axes[:, c]:
                     ax.set_xscale("symlog", linthresh=1.0)
+                    ax.set_xlim(left=0)
         axes[0][0].legend(fontsize=7)
         fig.suptitle(f"Real-time mode under {sweep} (dotted: lock-step, no fault)")
         fig.tight_layout()
