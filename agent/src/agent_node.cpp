@@ -147,11 +147,12 @@ class Session {
 
   void publish_state() {
     self_ = {id_, to_vec(body_.q), to_vec(body_.p)};
-    // Cells in the target's frame: distances are translation-invariant, and
-    // the flock moves little relative to the target it surrounds, so agents
-    // change cells (and so DDS endpoints) far less often than in absolute
-    // coordinates. Every agent of step k uses the same target position.
-    exchange_->follow(self_.q - to_vec(body_.target_q));
+    // Cells in the flock's own frame (origin at its centre of mass, which
+    // the world sends every agent of step k alike): distances are
+    // translation-invariant, and agents move little relative to the flock,
+    // so they change cells (and so DDS endpoints) far less often than in
+    // absolute coordinates or in the target's frame (docs/lockstep-ladder.md).
+    exchange_->follow(self_.q - to_vec(body_.cell_origin));
     state_ = {id_, k_, body_.q, body_.p};
     if (law_ == Law::Consensus) share_consensus();
     exchange_->publish(state_);
@@ -309,7 +310,7 @@ class Session {
       for (const Body& b : bodies_) {
         if (b.id != id_ || b.step != k_) continue;  // repeats of older steps
         // A body the world cannot have sent: a huge expected_neighbours would wait forever.
-        if (!plausible(b.q) || !plausible(b.p) || !plausible(b.target_q) || !plausible(b.target_p) ||
+        if (!plausible(b.q) || !plausible(b.p) || !plausible(b.target_q) || !plausible(b.target_p) || !plausible(b.cell_origin) ||
             b.expected_neighbours < 0 || b.expected_neighbours >= static_cast<std::int32_t>(config_.agents) ||
             b.alive < 1 || b.alive > static_cast<std::int32_t>(config_.agents))
           return fail("the world sent an implausible body (step " + std::to_string(b.step) + ")");

@@ -48,6 +48,7 @@ struct StepState {
   std::vector<AgentState> agents;  // the step's flock, ascending id
   StepTruth truth;
   std::vector<int> expected;       // neighbours each agent waits for (revised on drops)
+  Vec cell_origin = Vec::Zero();   // the flock's CoM: where every agent lays out its discovery cells
   std::vector<std::optional<Control>> control;
   std::vector<Backoff> resend;
   std::vector<LateMatchResend> late_resend;
@@ -198,6 +199,7 @@ class WorldSession {
     s.truth = step_truth(sim_->model(), s.agents, sim_->neighbours(), target, sim_->com_estimates());
     const std::size_t n = s.agents.size();
     s.expected = s.truth.neighbour_count;
+    s.cell_origin = flock_centre_of_mass(s.agents).q;
     s.control.resize(n);
     s.rejected_since.resize(n);
     s.alive_at.assign(n, Clock::now());
@@ -287,6 +289,7 @@ class WorldSession {
     b.target_p = to_vec3(target.p);
     b.expected_neighbours = s.expected[i];
     b.alive = s.alive();
+    b.cell_origin = to_vec3(s.cell_origin);
     slots_[a.id].body_writer->write(b);
   }
 

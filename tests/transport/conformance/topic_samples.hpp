@@ -167,7 +167,7 @@ inline ft::RunStatus rich_sample() {
 template <>
 inline ft::Body rich_sample() {
   return {17, 123456, 1.0 / 3.0, {1.5, -2.25, 1e-300}, {-0.0, 4.9e-324, -1.7976931348623157e308},
-          {10, 20, 30}, {0.1, 0.2, 0.3}, 9, 118};
+          {10, 20, 30}, {0.1, 0.2, 0.3}, 9, 118, {-45.5, 1e-308, 0.25}};
 }
 template <>
 inline ft::NeighborState rich_sample() {

@@ -17,7 +17,7 @@
 #define FLOCKTRACK_RUN_CONFIG_FIELDS(X) X(run_id) X(scenario_text) X(law) X(agents)
 #define FLOCKTRACK_RUN_STATUS_FIELDS(X) X(run_id) X(phase) X(step) X(reason)
 #define FLOCKTRACK_BODY_FIELDS(X) \
-  X(id) X(step) X(t) X(q) X(p) X(target_q) X(target_p) X(expected_neighbours) X(alive)
+  X(id) X(step) X(t) X(q) X(p) X(target_q) X(target_p) X(expected_neighbours) X(alive) X(cell_origin)
 #define FLOCKTRACK_NEIGHBOR_STATE_FIELDS(X) X(id) X(step) X(q) X(p) X(estimate_q) X(estimate_p) X(degree)
 #define FLOCKTRACK_STEP_LOAD_FIELDS(X) \
   X(state_rx_samples) X(state_rx_in_range) X(rx_bytes) X(tx_samples) X(tx_bytes) X(discovery_events) X(rejected_samples)

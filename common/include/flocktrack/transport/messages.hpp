@@ -56,6 +56,10 @@ struct Body {
   Vec3 target_p{};
   std::int32_t expected_neighbours = 0;  // true |N_i| at this step
   std::int32_t alive = 0;                // agents in the flock at this step
+  // Where the agents' discovery cells are laid out from at this step: the
+  // flock's centre of mass, the same for every agent of the step. It orders
+  // only the transport (cells.hpp), never a control law.
+  Vec3 cell_origin{};
 };
 
 // agent -> agents in range: the state it used for `step`. Law consensus adds
