@@ -105,6 +105,7 @@ class RealtimeSession {
     everyone_ = law_ == Law::SingleCom;
     exchange_.emplace(p_, scenario_.params.r, cells, everyone_);
     fresh_.emplace(id_);
+    body_at_ = Clock::now();  // the 2 s without a body (loop) count from here
     last_load_ = p_.counters().snapshot();
     return Wait::Ready;
   }
@@ -129,9 +130,12 @@ class RealtimeSession {
       last_awake_ = now;
       if (have_body_ && now - world_seen_ > options_.world_timeout)
         return fail("no sign of the world for " + std::to_string(options_.world_timeout.count()) + " ms: it is gone");
-      if (have_body_ && now - body_at_ > std::chrono::seconds(2) && now >= next_renewal_) {
-        // No body for long while the world heartbeats: a match that never completed.
+      // No body for long (or none yet, 2 s after joining) while the world
+      // heartbeats: a match that never completed (seen with Fast DDS under
+      // --delay, where some agents never got a first body).
+      if (now - body_at_ > std::chrono::seconds(2) && now >= next_renewal_) {
         spdlog::info("agent {}: no body for 2 s, renewing the body reader", id_);
+        ++body_reader_renewals_;
         body_reader_ = p_.create_reader<Body>({}, transport::body_subtopic(id_));
         next_renewal_ = now + std::chrono::seconds(4);
       }
@@ -273,7 +277,8 @@ class RealtimeSession {
     const auto tmp = rt_.stats->string() + ".tmp";
     {
       std::ofstream out(tmp);
-      out << "id " << id_ << "\ncontrols_sent " << controls_sent_ << "\ncontrols_skipped " << controls_skipped_ << "\n";
+      out << "id " << id_ << "\ncontrols_sent " << controls_sent_ << "\ncontrols_skipped " << controls_skipped_
+          << "\nbody_reader_renewals " << body_reader_renewals_ << "\n";
       for (const auto& [ms, count] : state_age_.bins()) out << "state_age_ms " << ms << " " << count << "\n";
     }
     std::error_code ec;
@@ -328,7 +333,7 @@ class RealtimeSession {
   std::vector<NeighborState> incoming_;
   std::set<int> reported_bad_;
   std::uint32_t rx_states_ = 0, rejected_ = 0;
-  std::uint64_t controls_sent_ = 0, controls_skipped_ = 0;
+  std::uint64_t controls_sent_ = 0, controls_skipped_ = 0, body_reader_renewals_ = 0;
   AgeHistogram state_age_;
   // law consensus (com_consensus.hpp)
   ConsensusShare share_;
