@@ -8,11 +8,22 @@
 #             ~10–20 ms. The holding process queued and released datagrams.
 #   lockstep: delay costs time, never correctness: bit-identical to
 #             flocktrack sim, 0 misses.
+# Both: --delay 0, -5, 5,6 (jitter > delay), 5,x, abc exit 2.
 # usage: realtime_delay.sh DOMAIN DDS MODE [AGENTS] [STEPS] [MS] [JITTER]
 source "$(dirname "$0")/faults_lib.sh"
 DOMAIN=$1 DDS=$2 MODE=$3 AGENTS=${4:-20} STEPS=${5:-300} MS=${6:-20} JITTER=${7:-0}
 fresh_work
 trap cleanup_owned EXIT
+
+# Bad values are refused (exit 2) before anything starts, naming the value.
+for bad in 0 -5 5,6 5,x abc; do
+  set +e
+  "$BIN/flocktrack" run --scenario "$SRC/scenarios/sine.pbtxt" --agents 2 --steps 10 --domain "$DOMAIN" \
+    --out "$WORK/bad" --delay "$bad" > "$WORK/bad.txt" 2>&1
+  rc=$?
+  set -e
+  [ "$rc" = 2 ] && grep -q -- "--delay" "$WORK/bad.txt" || fail "--delay $bad: exit $rc, $(cat "$WORK/bad.txt")"
+done
 
 run=$WORK/run
 if [ "$MODE" = lockstep ]; then
