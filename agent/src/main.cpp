@@ -4,6 +4,7 @@
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
+#include <cstdlib>
 #include <iostream>
 
 #include "flocktrack/agent/agent_node.hpp"
@@ -22,10 +23,12 @@ int main(int argc, char** argv) {
                      "vendor: --dds or FLOCKTRACK_DDS.");
   cl.option("dds", "VENDOR", "DDS backend: " + transport::built_backends_text(), transport::default_backend())
       .option("domain", "D", "DDS domain id, 0..82", "0")
+      .option("secure", "DIR", "DDS Security with this key store (flocktrack pki init; docs/security.md)")
+      .option("identity", "NAME", "with --secure: the key store's identity to use (default: the lowest free agent_i)")
       .option("max-participants", "N", "participants the run may have (sizes discovery)", "130")
       .option("join-timeout", "SECONDS", "wait this long for the world and an id", "120")
       .option("world-timeout", "SECONDS", "exit when the world has been silent this long (it heartbeats every 0.5 s)", "5")
-      .option("cells", "SIDE,MARGIN,SLACK", "range-limited discovery: cell side, subscription margin beyond r, re-subscription slack (m), cells per region topic", "3,0,1,6")
+      .option("cells", "SIDE,MARGIN,SLACK[,REGION]", "range-limited discovery: cell side, subscription margin beyond r, re-subscription slack (m), cells per region topic", "3,0,1,6")
       .option("mode", "MODE", "lockstep, or realtime: no barrier, act on each body the world sends", "lockstep")
       .option("control-hz", "H", "realtime: the world's body rate (simulated Hz), for the control's timing", "50")
       .option("time-scale", "S", "realtime: simulated seconds per wall second", "1")
@@ -66,6 +69,8 @@ int main(int argc, char** argv) {
     const int max_participants = static_cast<int>(cl.get_int("max-participants", 2, transport::domain_ports::kMaxParticipants));
     const auto config = transport::ParticipantConfig::from_environment(
         domain, "agent-" + std::to_string(getpid()), max_participants);
+    if (auto keys = cl.get_optional("secure")) setenv("FLOCKTRACK_DDS_SECURITY", keys->c_str(), 1);
+    if (auto identity = cl.get_optional("identity")) setenv("FLOCKTRACK_DDS_IDENTITY", identity->c_str(), 1);
     participant = transport::create_participant(cl.get("dds"), config);
   } catch (const std::exception& e) {
     std::cerr << "flocktrack-agent: " << e.what() << "\n";

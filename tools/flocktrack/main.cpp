@@ -20,7 +20,8 @@ const char* kUsage =
     "  run      run a scenario as a world process and one process per agent over DDS\n"
     "  report   draw the figures of one or more run folders\n"
     "  record   check a run record (record.pb) and print a summary\n"
-    "  target   publish a target motion on DDS for a world run with --target-from-topic\n\n"
+    "  target   publish a target motion on DDS for a world run with --target-from-topic\n"
+    "  pki      create a DDS Security key store (docs/security.md)\n\n"
     "`flocktrack <command> --help` describes each command's options.\n";
 
 }  // namespace

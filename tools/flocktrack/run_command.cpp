@@ -19,6 +19,7 @@
 #include <iostream>
 #include <map>
 #include <optional>
+#include <set>
 #include <sstream>
 #include <thread>
 #include <vector>
@@ -302,6 +303,25 @@ fs::path sibling(const char* name) {
 
 }  // namespace
 
+// --secure DIR: every child reads the key store from the environment (the
+// transports' FLOCKTRACK_DDS_SECURITY). Fast DDS 2.9's discovery-server client
+// has no security, so a secured run discovers by unicast peers; and secured
+// Cyclone <-> Fast DDS handshakes fail when Fast DDS begins them (Fast DDS
+// #3802, Cyclone #701), so a secured run has one vendor.
+void use_key_store(const std::string& dir, int agents, std::size_t vendor_count) {
+  const fs::path keys = fs::absolute(dir);
+  const std::string last_agent = "agent_" + std::to_string(agents - 1);
+  if (!fs::is_regular_file(keys / "governance.p7s") || !fs::is_directory(keys / "identities" / last_agent))
+    throw io::UsageError("--secure " + dir + ": no key store with " + std::to_string(agents) +
+                         " agent identities there (make one: flocktrack pki init " + dir + " --agents " +
+                         std::to_string(agents) + ")");
+  if (vendor_count > 1)
+    throw io::UsageError("--secure with two vendors: secured Cyclone DDS <-> Fast DDS handshakes fail when Fast DDS "
+                         "2.9 begins them (Fast DDS #3802, Cyclone #701); use one --dds");
+  setenv("FLOCKTRACK_DDS_SECURITY", keys.c_str(), 1);
+  setenv("FLOCKTRACK_FASTDDS_DISCOVERY", "peers", 1);
+}
+
 int run_command(int argc, const char* const* argv, const char*) {
   io::CommandLine cl("flocktrack run",
                      "Runs a scenario distributed: one flocktrack-world process and one flocktrack-agent process\n"
@@ -318,6 +338,8 @@ int run_command(int argc, const char* const* argv, const char*) {
       .option("agent-dds", "LIST", "comma-separated vendors the agents cycle through (mixed-vendor run), e.g. "
                                    "fastdds,cyclonedds; default: --dds")
       .option("domain", "D", "DDS domain id, 0..82 (default: a free one, claimed for the run, so runs never collide)")
+      .option("secure", "DIR",
+              "DDS Security with the key store `flocktrack pki init DIR --agents N` made (one vendor; docs/security.md)")
       .option("join-timeout", "SECONDS", "how long the world waits for all agents", "120")
       .option("agent-timeout", "SECONDS",
               "drop a remote agent whose control is this late (agents here are dropped only when their process "
@@ -380,6 +402,11 @@ int run_command(int argc, const char* const* argv, const char*) {
       agent_dds.push_back(v);
     }
     if (auto cells = cl.get_optional("cells")) agent::parse_cell_scheme(*cells);  // fail here, not in 120 agents
+    if (auto dir = cl.get_optional("secure")) {
+      std::set<std::string> vendors(agent_dds.begin(), agent_dds.end());
+      vendors.insert(dds);
+      use_key_store(*dir, agents, vendors.size());
+    }
     // A domain of our own for the run's lifetime: two launches never share one.
     const auto range = transport::domain_ports::valid_domain_range();
     const auto requested = cl.get_int_optional("domain", range.first, range.last);

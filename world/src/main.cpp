@@ -2,6 +2,7 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
+#include <cstdlib>
 #include <csignal>
 #include <iostream>
 
@@ -27,6 +28,7 @@ int main(int argc, char** argv) {
       .option("steps", "K", "stop after K steps (default: the scenario's duration)")
       .option("out", "DIR", "output folder", "out/world")
       .option("dds", "VENDOR", "DDS backend: " + transport::built_backends_text(), transport::default_backend())
+      .option("secure", "DIR", "DDS Security with this key store (flocktrack pki init; docs/security.md)")
       .option("domain", "D", "DDS domain id, 0..82", "0")
       .option("max-participants", "N", "participants the run may have (sizes discovery; default agents + 10)")
       .option("join-timeout", "SECONDS", "wait this long for all agents to join", "120")
@@ -112,6 +114,7 @@ int main(int argc, char** argv) {
     // Every agent's control and acknowledgements reach the world in the same
     // instant: with the default buffer it dropped thousands of datagrams per run.
     config.receive_buffer_bytes = 4 << 20;
+    if (auto keys = cl.get_optional("secure")) setenv("FLOCKTRACK_DDS_SECURITY", keys->c_str(), 1);
     participant = transport::create_participant(options.dds, config);
   } catch (const std::exception& e) {
     std::cerr << "flocktrack-world: " << e.what() << "\n";
