@@ -7,6 +7,7 @@ add_library(flocktrack_transport
   domain_ports.cpp
   lock_file.cpp
   domain_lease.cpp
+  security_store.cpp
 )
 add_library(flocktrack::transport ALIAS flocktrack_transport)
 target_include_directories(flocktrack_transport PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/../include)

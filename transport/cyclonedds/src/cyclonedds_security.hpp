@@ -8,22 +8,9 @@
 #include <string>
 
 #include "flocktrack/transport/participant.hpp"
+#include "flocktrack/transport/security_store.hpp"
 
 namespace flocktrack::transport::cyclonedds_impl {
-
-// The files of one identity of a key store, as absolute paths.
-struct SecurityFiles {
-  std::string identity;  // e.g. "world", "agent_3"
-  std::string ca, certificate, private_key, governance, permissions;
-};
-
-// Which identity of `store` a participant named `participant_name` uses, by
-// the same rule and with the same lock files as the Fast DDS backend
-// (fastdds_security.hpp), so agents of both vendors share one pool:
-// FLOCKTRACK_DDS_IDENTITY if set; else "world" or "target" by name; else the
-// lowest agent_i not claimed on `domain` on this host (held until exit).
-// Throws std::invalid_argument naming the missing file or identity.
-SecurityFiles security_files(const std::string& store, const std::string& participant_name, int domain);
 
 // The <Security> section for `files` as a whole Cyclone configuration
 // fragment ("<CycloneDDS><Domain Id="any"><Security>...").

@@ -12,22 +12,9 @@
 #include <string>
 
 #include "flocktrack/transport/participant.hpp"
+#include "flocktrack/transport/security_store.hpp"
 
 namespace flocktrack::transport::fastdds_impl {
-
-// The files of one identity of a key store, as absolute paths.
-struct SecurityFiles {
-  std::string identity;  // e.g. "world", "agent_3"
-  std::string ca, certificate, private_key, governance, permissions;
-};
-
-// Which identity of `store` a participant named `participant_name` uses:
-// FLOCKTRACK_DDS_IDENTITY if set; else "world" or "target" for the
-// participants of those names; else (agents) the lowest agent_i of the store
-// not claimed by another participant of `domain` on this host (a lock file
-// held until the process exits). Throws std::invalid_argument naming the
-// missing file or identity.
-SecurityFiles security_files(const std::string& store, const std::string& participant_name, int domain);
 
 // Adds the dds.sec.* properties to `qos` when FLOCKTRACK_DDS_SECURITY is set.
 // Fast DDS 2.9's discovery-server client has no security (it came in 2.10):
