@@ -45,6 +45,12 @@ CellScheme parse_cell_scheme(const std::string& text) {
   return s;
 }
 
+std::string cell_scheme_text(const CellScheme& s) {
+  std::ostringstream out;
+  out << s.side << ',' << s.margin << ',' << s.slack << ',' << s.region_cells;
+  return out.str();
+}
+
 CellIndex cell_index(const Vec& q, const CellScheme& scheme) {
   CellIndex c = {0, 0, 0};
   for (int d = 0; d < scheme.dimensions; ++d) c[d] = static_cast<long long>(std::floor(q[d] / scheme.side));

@@ -21,14 +21,16 @@ int main(int argc, char** argv) {
                      "exchanges states with the agents in range and sends its control every step.\n"
                      "Network (env): FLOCKTRACK_DDS_INTERFACE, FLOCKTRACK_DDS_PEERS, FLOCKTRACK_DDS_MULTICAST;\n"
                      "vendor: --dds or FLOCKTRACK_DDS.");
+  const agent::AgentOptions defaults;
   cl.option("dds", "VENDOR", "DDS backend: " + transport::built_backends_text(), transport::default_backend())
       .option("domain", "D", "DDS domain id, 0..82", "0")
       .option("secure", "DIR", "DDS Security with this key store (flocktrack pki init; docs/security.md)")
       .option("identity", "NAME", "with --secure: the key store's identity to use (default: the lowest free agent_i)")
       .option("max-participants", "N", "participants the run may have (sizes discovery)", "130")
-      .option("join-timeout", "SECONDS", "wait this long for the world and an id", "120")
-      .option("world-timeout", "SECONDS", "exit when the world has been silent this long (it heartbeats every 0.5 s)", "5")
-      .option("cells", "SIDE,MARGIN,SLACK[,REGION]", "range-limited discovery: cell side, subscription margin beyond r, re-subscription slack (m), cells per region topic", "3,0,1,6")
+      .option("join-timeout", "SECONDS", "wait this long for the world and an id", io::seconds_text(defaults.join_timeout))
+      .option("world-timeout", "SECONDS", "exit when the world has been silent this long (it heartbeats every 0.5 s)",
+              io::seconds_text(defaults.world_timeout))
+      .option("cells", "SIDE,MARGIN,SLACK[,REGION]", "range-limited discovery: cell side, subscription margin beyond r, re-subscription slack (m), cells per region topic", agent::cell_scheme_text(defaults.cells))
       .option("mode", "MODE", "lockstep, or realtime: no barrier, act on each body the world sends", "lockstep")
       .option("control-hz", "H", "realtime: the world's body rate (simulated Hz), for the control's timing", "50")
       .option("time-scale", "S", "realtime: simulated seconds per wall second", "1")

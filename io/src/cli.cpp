@@ -40,7 +40,7 @@ bool CommandLine::parse(int argc, const char* const* argv) {
     if (spec == specs_.end()) throw UsageError("unknown option --" + name + " (see --help)");
     if (spec->second.is_flag) {
       if (inline_value) throw UsageError("--" + name + " takes no value");
-      values_[name] = "1";
+      values_[name] = std::string(1, '1');  // not = "1": GCC 12 warns falsely (-Wrestrict) on that assignment
       continue;
     }
     if (!inline_value) {
@@ -118,6 +118,12 @@ std::string CommandLine::help() const {
   }
   out += "  --help                    show this help\n";
   return out;
+}
+
+std::string seconds_text(std::chrono::milliseconds d) {
+  std::ostringstream out;
+  out << static_cast<double>(d.count()) / 1000.0;
+  return out.str();
 }
 
 }  // namespace flocktrack::io

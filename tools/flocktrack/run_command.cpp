@@ -26,6 +26,7 @@
 
 #include "commands.hpp"
 #include "delay_queue.hpp"
+#include "flocktrack/agent/agent_node.hpp"
 #include "flocktrack/agent/cells.hpp"
 #include "flocktrack/common/age_histogram.hpp"
 #include "flocktrack/io/cli.hpp"
@@ -37,6 +38,7 @@
 #include "flocktrack/transport/domain_lease.hpp"
 #include "flocktrack/transport/domain_ports.hpp"
 #include "flocktrack/world/realtime_world.hpp"
+#include "flocktrack/world/world_node.hpp"
 #include "process_memory.hpp"
 #include "progress.hpp"
 
@@ -327,6 +329,7 @@ int run_command(int argc, const char* const* argv, const char*) {
                      "Runs a scenario distributed: one flocktrack-world process and one flocktrack-agent process\n"
                      "per agent, exchanging samples over DDS on this machine (loopback only). Writes the world's\n"
                      "outputs to --out and every process's log to --out/logs.");
+  const world::WorldOptions world_defaults;  // the defaults, written once, in the option structs
   const std::string backends = transport::built_backends_text();
   cl.option("scenario", "FILE", "scenario file (protobuf text, e.g. scenarios/sine.pbtxt)")
       .option("law", "LAW", std::string(kLawChoices), "multi")
@@ -340,15 +343,19 @@ int run_command(int argc, const char* const* argv, const char*) {
       .option("domain", "D", "DDS domain id, 0..82 (default: a free one, claimed for the run, so runs never collide)")
       .option("secure", "DIR",
               "DDS Security with the key store `flocktrack pki init DIR --agents N` made (one vendor; docs/security.md)")
-      .option("join-timeout", "SECONDS", "how long the world waits for all agents", "120")
+      .option("join-timeout", "SECONDS", "how long the world waits for all agents",
+              io::seconds_text(world_defaults.join_timeout))
       .option("agent-timeout", "SECONDS",
               "drop a remote agent whose control is this late (agents here are dropped only when their process "
-              "is gone: a slow or paused agent costs time, never correctness)", "10")
+              "is gone: a slow or paused agent costs time, never correctness)",
+              io::seconds_text(world_defaults.agent_timeout))
       .option("stagger-ms", "MS", "pause between agent starts", "10")
       .option("wave", "K", "start agents K at a time, each wave once the previous one has joined (0: all at once)", "20")
-      .option("snapshot-every", "K", "write every agent's state every K steps", "50")
+      .option("snapshot-every", "K", "write every agent's state every K steps",
+              std::to_string(world_defaults.snapshot_every))
       .option("cells", "SIDE,MARGIN,SLACK[,REGION]",
-              "agents' range-limited discovery cells (m, m, m, cells per region topic), passed to flocktrack-agent")
+              "agents' range-limited discovery cells (m, m, m, cells per region topic), passed to flocktrack-agent "
+              "(default: " + agent::cell_scheme_text(agent::AgentOptions{}.cells) + ")")
       .option("mode", "MODE", "lockstep (bit-identical to flocktrack sim) or realtime (agents on their own clocks, "
                               "the world on the scaled wall clock, zero-order hold of each control)", "lockstep")
       .option("time-scale", "S", "realtime: simulated seconds per wall second (0.1: ten times slower)", "1")

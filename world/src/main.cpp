@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
                      "domain, runs the scenario in lock-step and writes metrics.csv, summary.json,\n"
                      "final_state.csv, snapshots.csv, load.csv and record.pb to --out.\n"
                      "Network (env): FLOCKTRACK_DDS_INTERFACE, FLOCKTRACK_DDS_PEERS, FLOCKTRACK_DDS_MULTICAST.");
+  const world::WorldOptions defaults;
   cl.option("scenario", "FILE", "scenario file (protobuf text)")
       .option("law", "LAW", std::string(kLawChoices), "multi")
       .option("agents", "N", "number of agents (overrides the scenario's n)")
@@ -31,11 +32,11 @@ int main(int argc, char** argv) {
       .option("secure", "DIR", "DDS Security with this key store (flocktrack pki init; docs/security.md)")
       .option("domain", "D", "DDS domain id, 0..82", "0")
       .option("max-participants", "N", "participants the run may have (sizes discovery; default agents + 10)")
-      .option("join-timeout", "SECONDS", "wait this long for all agents to join", "120")
+      .option("join-timeout", "SECONDS", "wait this long for all agents to join", io::seconds_text(defaults.join_timeout))
       .option("agent-timeout", "SECONDS",
               "drop a remote agent (another host or container) whose control is this late; local agents are "
-              "dropped only when their process is gone", "10")
-      .option("snapshot-every", "K", "write every agent's state every K steps", "50")
+              "dropped only when their process is gone", io::seconds_text(defaults.agent_timeout))
+      .option("snapshot-every", "K", "write every agent's state every K steps", std::to_string(defaults.snapshot_every))
       .option("mode", "MODE", "lockstep (bit-identical to flocktrack sim), or realtime: integrate on the scaled "
                               "wall clock, holding each agent's newest control", "lockstep")
       .option("control-hz", "H", "realtime: bodies (and so controls) per simulated second; 1/dt must be a multiple", "50")
@@ -45,7 +46,7 @@ int main(int argc, char** argv) {
       .flag("target-from-topic", "lockstep: take the target's state from the ft_target topic (written by another "
                                  "program, e.g. `flocktrack target`) instead of the scenario's motion")
       .option("target-timeout", "SECONDS", "--target-from-topic: end the run when a step's target sample has not "
-                                           "come for this long", "10")
+                                           "come for this long", io::seconds_text(defaults.target_timeout))
       .flag("progress", "print 'progress <step> <steps> <alive>' lines on stdout")
       .option("log-level", "LEVEL", "trace, debug, info, warn, error", "info");
   std::unique_ptr<io::Scenario> scenario;

@@ -35,6 +35,8 @@ struct CellScheme {
 // or "3,0.5,1,8"; throws std::invalid_argument naming the bad value (side must
 // be > 0, margin and slack >= 0, region >= 1).
 CellScheme parse_cell_scheme(const std::string& text);
+// The scheme as parse_cell_scheme() reads it, e.g. "3,0,1,6".
+std::string cell_scheme_text(const CellScheme& scheme);
 
 using CellIndex = std::array<long long, 3>;  // unused axes are 0
 

@@ -3,6 +3,7 @@
 // name the bad option (the caller exits with code 2).
 #pragma once
 
+#include <chrono>
 #include <map>
 #include <optional>
 #include <stdexcept>
@@ -52,5 +53,10 @@ class CommandLine {
   std::map<std::string, Spec> specs_;
   std::map<std::string, std::string> values_;
 };
+
+// A duration as a --*-timeout option's default text, in seconds: "120",
+// "0.5". The options' defaults live in the option structs (WorldOptions,
+// AgentOptions); the command lines print them from there.
+std::string seconds_text(std::chrono::milliseconds d);
 
 }  // namespace flocktrack::io
