@@ -205,3 +205,16 @@ TEST(Subtopic, NameAndValidation) {
   EXPECT_EQ(flocktrack::transport::dds_topic_name(Topic::State, "r1_m2"), "ft_state_r1_m2");
   EXPECT_THROW(flocktrack::transport::dds_topic_name(Topic::Body, "a-1"), std::invalid_argument);
 }
+
+TEST(Cells, SchemeTextIsWhatTheParserReads) {
+  // The CLIs print their --cells default with cell_scheme_text(): it must
+  // read back as the same scheme.
+  const fa::CellScheme defaults;
+  EXPECT_EQ(fa::cell_scheme_text(defaults), "3,0,1,6");
+  const fa::CellScheme back = fa::parse_cell_scheme(fa::cell_scheme_text(defaults));
+  EXPECT_EQ(back.side, defaults.side);
+  EXPECT_EQ(back.margin, defaults.margin);
+  EXPECT_EQ(back.slack, defaults.slack);
+  EXPECT_EQ(back.region_cells, defaults.region_cells);
+  EXPECT_EQ(fa::cell_scheme_text(fa::parse_cell_scheme("4.5,0.5,1.25,8")), "4.5,0.5,1.25,8");
+}

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <vector>
 
 namespace flocktrack::io {
@@ -87,3 +88,11 @@ TEST(CommandLine, Errors) {
 
 }  // namespace
 }  // namespace flocktrack::io
+
+TEST(CommandLine, SecondsTextPrintsDefaultsAsTheParserReadsThem) {
+  using std::chrono::milliseconds;
+  EXPECT_EQ(flocktrack::io::seconds_text(milliseconds(120000)), "120");
+  EXPECT_EQ(flocktrack::io::seconds_text(milliseconds(5000)), "5");
+  EXPECT_EQ(flocktrack::io::seconds_text(milliseconds(500)), "0.5");
+  EXPECT_EQ(flocktrack::io::seconds_text(milliseconds(1250)), "1.25");
+}
