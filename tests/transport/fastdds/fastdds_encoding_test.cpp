@@ -38,14 +38,8 @@ void check_topic() {
 }  // namespace
 
 TEST(FastddsEncoding, EveryFieldRoundTripsAndSerializedSizeIsTheEncodersLength) {
-  check_topic<ft::Topic::Join>();
-  check_topic<ft::Topic::Assignment>();
-  check_topic<ft::Topic::Config>();
-  check_topic<ft::Topic::Status>();
-  check_topic<ft::Topic::Body>();
-  check_topic<ft::Topic::State>();
-  check_topic<ft::Topic::Control>();
-  check_topic<ft::Topic::Target>();
+  // Every message type of topics.hpp, so a new topic is checked too.
+  flocktrack::testing::for_each_topic([]<class T>() { check_topic<ft::TopicTraits<T>::id>(); });
 }
 
 TEST(FastddsEncoding, EqualityTellsEveryFieldApart) {
