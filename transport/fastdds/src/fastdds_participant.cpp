@@ -418,7 +418,10 @@ dds::DomainParticipantQos participant_qos(const ParticipantConfig& config, const
   pq.transport().use_builtin_transports = false;
   pq.transport().user_transports.clear();
   pq.transport().user_transports.push_back(udp);
-  const bool shm = tuning.shm_kib > 0 && !iface.empty();
+  const bool shm = tuning.shm_kib > 0;
+  if (shm && iface.empty())  // the UDP user locators Fast DDS would then make cover every interface
+    throw std::invalid_argument("FLOCKTRACK_FASTDDS_TUNING: shm_kib needs an interface (FLOCKTRACK_DDS_INTERFACE), "
+                                "not \"\" (any)");
   if (shm) {
     auto mem = std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>();
     mem->segment_size(static_cast<uint32_t>(tuning.shm_kib) * 1024u);
