@@ -4,6 +4,14 @@ add_executable(flocktrack
   progress.cpp
   sim_command.cpp
   run_command.cpp
+  run_options.cpp
+  run_network.cpp
+  launch.cpp
+  world_output.cpp
+  launcher_faults.cpp
+  follow_run.cpp
+  run_summary.cpp
+  child_processes.cpp
   delay_queue.cpp
   process_memory.cpp
   report_command.cpp

@@ -1,0 +1,43 @@
+// `flocktrack run`'s options, read and checked before any process starts:
+// every bad value exits 2 naming it, never half a run.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "delay_queue.hpp"
+#include "flocktrack/io/scenario.hpp"
+#include "flocktrack/transport/domain_lease.hpp"
+#include "launcher_faults.hpp"
+
+namespace flocktrack::cli {
+
+// What one `flocktrack run` was asked to do, validated.
+struct RunPlan {
+  io::Scenario scenario;  // steps cut to --steps
+  std::string law, out_dir, mode;
+  std::string dds;                     // the world's vendor
+  std::vector<std::string> agent_dds;  // the vendors the agents cycle through
+  int agents = 0;                      // started at once (--join's come later)
+  int late = 0;                        // --join's K
+  int domain = 0;
+  std::optional<transport::DomainLease> lease;  // held until every child has exited
+  int stagger_ms = 10, wave = 20, join_timeout_s = 0;
+  std::vector<std::string> world_args;     // flocktrack-world's whole argv
+  std::vector<std::string> agent_options;  // what every flocktrack-agent gets besides vendor, domain and stats
+  std::optional<Fault> kill_fault, pause_fault, join_fault;
+  double loss = 0.0;
+  std::optional<DelaySpec> delay;
+  double time_scale = 1.0;  // 1 in lock-step
+
+  bool realtime() const { return mode == "realtime"; }
+  bool own_network() const { return loss > 0.0 || delay; }  // --loss or --delay
+};
+
+// Parses the command line; nullopt if --help was asked (help printed).
+// Throws io::UsageError (or io::ScenarioError, ...) naming the bad value.
+// --secure sets the key store's environment for every child.
+std::optional<RunPlan> parse_run_plan(int argc, const char* const* argv);
+
+}  // namespace flocktrack::cli

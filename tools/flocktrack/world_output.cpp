@@ -1,0 +1,39 @@
+#include "world_output.hpp"
+
+#include <poll.h>
+#include <unistd.h>
+
+#include <sstream>
+
+namespace flocktrack::cli {
+
+void WorldOutput::read(int timeout_ms, const std::function<void(int)>& on_progress) {
+  pollfd pfd{fd_, POLLIN, 0};
+  if (poll(&pfd, 1, timeout_ms) <= 0) return;
+  char chunk[4096];
+  const ssize_t got = ::read(fd_, chunk, sizeof chunk);
+  if (got > 0) buffer_.append(chunk, static_cast<std::size_t>(got));
+  for (std::size_t nl; (nl = buffer_.find('\n')) != std::string::npos; buffer_.erase(0, nl + 1))
+    handle(buffer_.substr(0, nl), on_progress);
+}
+
+void WorldOutput::handle(const std::string& text, const std::function<void(int)>& on_progress) {
+  std::istringstream line(text);
+  std::string word;
+  int a = 0, b = 0;
+  line >> word >> a >> b;
+  if (word == "joined") {
+    joined_ = a;
+    int id = -1, pid = -1;
+    if (line >> id >> pid) id_of_pid_[pid] = id;
+  }
+  if (word == "progress" && line >> alive_ && on_progress) on_progress(a);
+}
+
+std::optional<int> WorldOutput::id_of(pid_t pid) const {
+  const auto it = id_of_pid_.find(pid);
+  if (it == id_of_pid_.end()) return std::nullopt;
+  return it->second;
+}
+
+}  // namespace flocktrack::cli
