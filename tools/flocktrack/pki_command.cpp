@@ -1,5 +1,5 @@
 // `flocktrack pki init DIR --agents N`: the DDS Security key store of a run,
-// made with the `openssl` command-line tool (issue 14). Layout (read by the
+// made with the `openssl` command-line tool. Layout (read by the
 // transports when FLOCKTRACK_DDS_SECURITY=DIR, docs/security.md):
 //   DIR/ca.cert.pem, DIR/ca.key.pem       one CA: identity CA and permissions CA
 //   DIR/governance.xml, governance.p7s     the domain rules, signed by the CA

@@ -1,5 +1,5 @@
-// The reproducible initial state of a scenario (issue 2, item 5): any
-// implementation given the seed draws the same positions.
+// The reproducible initial state of a scenario: any implementation given
+// the seed draws the same positions (the algorithm below is the contract).
 #pragma once
 
 #include <cstdint>

@@ -1,4 +1,4 @@
-// Opt-in short-range repulsion (issue 15, part 3): a barrier added to the
+// Opt-in short-range repulsion (scenario field `repulsion`): a barrier added to the
 // α-term of every law, so that two agents cannot merge.
 //
 // Why: the paper's pairwise force c1_α φ_α(‖q_j − q_i‖_σ) n_ij has the bounded
