@@ -164,7 +164,16 @@ class RealtimeSession {
   }
 
   void send_control(Clock::time_point now) {
-    // Our estimate of the world's simulated time now.
+    select_fresh_states(now);
+    const Vec u = compute_u();
+    control_writer_->write(control_message(u));
+    ++controls_sent_;
+  }
+
+  // The newest state of each sender no older than --max-state-age (in our
+  // estimate of the world's simulated time now): neighbours_ within r and,
+  // for Single-CoM, everyone_states_.
+  void select_fresh_states(Clock::time_point now) {
     const double now_t = body_.t + std::chrono::duration<double>(now - body_at_).count() * rt_.time_scale;
     const double dt = scenario_.dt;
     const double max_age_s = rt_.max_state_age_ms / 1000.0;
@@ -181,6 +190,10 @@ class RealtimeSession {
       if (everyone_) everyone_states_.push_back(a);
       if (in_range || everyone_) state_age_.add(age_s * 1000.0);
     }
+  }
+
+  // u_i from the selected states (common/'s control law).
+  Vec compute_u() {
     const TargetState target{to_vec(body_.target_q), to_vec(body_.target_p)};
     CentreOfMass com;
     if (everyone_) {
@@ -201,8 +214,11 @@ class RealtimeSession {
       have_estimate_ = true;
       in.com_estimate = &estimate_;
     }
-    const Vec u = control(law_, in, model_.params, model_.gains);
+    return control(law_, in, model_.params, model_.gains);
+  }
 
+  // The Control sample: u, the states it used, and the load since the last one.
+  Control control_message(const Vec& u) {
     const auto now_load = p_.counters().snapshot();
     const auto delta = now_load - last_load_;
     last_load_ = now_load;
@@ -221,8 +237,7 @@ class RealtimeSession {
     c.load.rejected_samples = rejected_;
     rx_states_ = 0;
     rejected_ = 0;
-    control_writer_->write(c);
-    ++controls_sent_;
+    return c;
   }
 
   // ---- receiving -----------------------------------------------------------------------

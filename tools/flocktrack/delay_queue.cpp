@@ -88,85 +88,115 @@ struct Held {
   bool operator>(const Held& o) const { return release > o.release; }
 };
 
-// The holding process: never returns.
-[[noreturn]] void hold_loop(int fd, int ready_fd, double delay_ms, double jitter_ms, int queue_num,
-                            const std::filesystem::path& stats) {
-  auto tell = [&](const std::string& what) {
-    (void)!write(ready_fd, what.c_str(), what.size());
-    close(ready_fd);
-  };
+// Binds the queue: metadata only (the payload stays in the kernel), up to
+// 2^16 datagrams held. "" or what failed.
+std::string bind_queue(int fd, int queue_num) {
   nfqnl_msg_config_cmd bind{};
   bind.command = NFQNL_CFG_CMD_BIND;
   bind.pf = htons(AF_INET);
-  if (auto e = configure(fd, Message(NFQNL_MSG_CONFIG, queue_num, NLM_F_ACK).add(NFQA_CFG_CMD, bind)); !e.empty()) {
-    tell("binding NFQUEUE " + std::to_string(queue_num) + ": " + e);
-    _exit(1);
-  }
+  if (auto e = configure(fd, Message(NFQNL_MSG_CONFIG, queue_num, NLM_F_ACK).add(NFQA_CFG_CMD, bind)); !e.empty())
+    return "binding NFQUEUE " + std::to_string(queue_num) + ": " + e;
   nfqnl_msg_config_params params{};
   params.copy_range = 0;
   params.copy_mode = NFQNL_COPY_META;  // ids only: the payload stays in the kernel
   const std::uint32_t maxlen = htonl(1u << 16);
-  if (auto e = configure(fd, Message(NFQNL_MSG_CONFIG, queue_num, NLM_F_ACK).add(NFQA_CFG_PARAMS, params)); !e.empty()) {
-    tell("NFQUEUE copy mode: " + e);
-    _exit(1);
-  }
+  if (auto e = configure(fd, Message(NFQNL_MSG_CONFIG, queue_num, NLM_F_ACK).add(NFQA_CFG_PARAMS, params)); !e.empty())
+    return "NFQUEUE copy mode: " + e;
   if (auto e = configure(fd, Message(NFQNL_MSG_CONFIG, queue_num, NLM_F_ACK).add(NFQA_CFG_QUEUE_MAXLEN, maxlen));
-      !e.empty()) {
-    tell("NFQUEUE length: " + e);
-    _exit(1);
-  }
-  tell("ok");
+      !e.empty())
+    return "NFQUEUE length: " + e;
+  return "";
+}
 
-  std::mt19937_64 random(std::random_device{}());
-  std::uniform_real_distribution<double> hold_ms(delay_ms - jitter_ms, delay_ms + jitter_ms);
-  std::priority_queue<Held, std::vector<Held>, std::greater<>> held;
-  std::uint64_t queued = 0, released = 0, overruns = 0;
-  std::size_t max_held = 0;
-  std::vector<char> buf(1 << 16);
-  while (!g_stop) {
+// The datagrams held, each until its release time, and the counts.
+class Holder {
+ public:
+  Holder(int fd, int queue_num, double delay_ms, double jitter_ms)
+      : fd_(fd), queue_num_(queue_num), delay_ms_(delay_ms), jitter_ms_(jitter_ms), random_(std::random_device{}()),
+        hold_ms_(delay_ms - jitter_ms, delay_ms + jitter_ms) {}
+
+  // Lets through every datagram whose time has come.
+  void release_due() {
     const auto now = Clock::now();
-    while (!held.empty() && held.top().release <= now) {
-      nfqnl_msg_verdict_hdr v{htonl(NF_ACCEPT), held.top().id};
-      Message(NFQNL_MSG_VERDICT, queue_num, 0).add(NFQA_VERDICT_HDR, v).send(fd);
-      held.pop();
-      ++released;
+    while (!held_.empty() && held_.top().release <= now) {
+      nfqnl_msg_verdict_hdr v{htonl(NF_ACCEPT), held_.top().id};
+      Message(NFQNL_MSG_VERDICT, queue_num_, 0).add(NFQA_VERDICT_HDR, v).send(fd_);
+      held_.pop();
+      ++released_;
     }
-    int timeout_ms = 100;
-    if (!held.empty())
-      timeout_ms = static_cast<int>(std::clamp<long long>(
-          std::chrono::ceil<std::chrono::milliseconds>(held.top().release - Clock::now()).count(), 0, 100));
-    pollfd pfd{fd, POLLIN, 0};
-    if (poll(&pfd, 1, timeout_ms) <= 0) continue;
-    const ssize_t got = recv(fd, buf.data(), buf.size(), MSG_DONTWAIT);
+  }
+
+  // How long to wait for the kernel: until the next release, 100 ms at most.
+  int poll_timeout_ms() const {
+    if (held_.empty()) return 100;
+    return static_cast<int>(std::clamp<long long>(
+        std::chrono::ceil<std::chrono::milliseconds>(held_.top().release - Clock::now()).count(), 0, 100));
+  }
+
+  // Reads what the kernel queued and holds each datagram.
+  void receive(std::vector<char>& buf) {
+    const ssize_t got = recv(fd_, buf.data(), buf.size(), MSG_DONTWAIT);
     if (got < 0) {
-      if (errno == ENOBUFS) ++overruns;  // the socket overflowed: those datagrams stay queued in the kernel
-      continue;
+      if (errno == ENOBUFS) ++overruns_;  // the socket overflowed: those datagrams stay queued in the kernel
+      return;
     }
     const auto arrived = Clock::now();
     int left = static_cast<int>(got);
-    for (auto* h = reinterpret_cast<nlmsghdr*>(buf.data()); NLMSG_OK(h, left); h = NLMSG_NEXT(h, left)) {
-      if ((h->nlmsg_type & 0xff) != NFQNL_MSG_PACKET) continue;
-      int attr_left = static_cast<int>(h->nlmsg_len - NLMSG_HDRLEN - NLMSG_ALIGN(sizeof(nfgenmsg)));
-      auto* a = reinterpret_cast<nlattr*>(static_cast<char*>(NLMSG_DATA(h)) + NLMSG_ALIGN(sizeof(nfgenmsg)));
-      for (; attr_left >= static_cast<int>(NLA_HDRLEN) && a->nla_len >= NLA_HDRLEN &&
-             a->nla_len <= attr_left;
-           attr_left -= NLA_ALIGN(a->nla_len), a = reinterpret_cast<nlattr*>(reinterpret_cast<char*>(a) + NLA_ALIGN(a->nla_len))) {
-        if ((a->nla_type & NLA_TYPE_MASK) != NFQA_PACKET_HDR) continue;
-        nfqnl_msg_packet_hdr ph;
-        std::memcpy(&ph, reinterpret_cast<char*>(a) + NLA_HDRLEN, sizeof ph);
-        const double ms = std::max(0.0, hold_ms(random));
-        held.push({arrived + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double, std::milli>(ms)),
-                   ph.packet_id});
-        ++queued;
-        max_held = std::max(max_held, held.size());
-      }
+    for (auto* h = reinterpret_cast<nlmsghdr*>(buf.data()); NLMSG_OK(h, left); h = NLMSG_NEXT(h, left))
+      if ((h->nlmsg_type & 0xff) == NFQNL_MSG_PACKET) hold_packet(h, arrived);
+  }
+
+  void write_stats(const std::filesystem::path& stats) const {
+    std::ofstream out(stats);  // closed before _exit, which runs no destructors
+    out << "delay_ms " << delay_ms_ << "\njitter_ms " << jitter_ms_ << "\nqueued " << queued_ << "\nreleased "
+        << released_ << "\nheld_at_exit " << held_.size() << "\nmax_held " << max_held_ << "\nsocket_overruns "
+        << overruns_ << "\n";
+  }
+
+ private:
+  // One packet message: its packet header attribute gives the id to release.
+  void hold_packet(nlmsghdr* h, Clock::time_point arrived) {
+    int attr_left = static_cast<int>(h->nlmsg_len - NLMSG_HDRLEN - NLMSG_ALIGN(sizeof(nfgenmsg)));
+    auto* a = reinterpret_cast<nlattr*>(static_cast<char*>(NLMSG_DATA(h)) + NLMSG_ALIGN(sizeof(nfgenmsg)));
+    for (; attr_left >= static_cast<int>(NLA_HDRLEN) && a->nla_len >= NLA_HDRLEN && a->nla_len <= attr_left;
+         attr_left -= NLA_ALIGN(a->nla_len),
+         a = reinterpret_cast<nlattr*>(reinterpret_cast<char*>(a) + NLA_ALIGN(a->nla_len))) {
+      if ((a->nla_type & NLA_TYPE_MASK) != NFQA_PACKET_HDR) continue;
+      nfqnl_msg_packet_hdr ph;
+      std::memcpy(&ph, reinterpret_cast<char*>(a) + NLA_HDRLEN, sizeof ph);
+      const double ms = std::max(0.0, hold_ms_(random_));
+      held_.push({arrived + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double, std::milli>(ms)),
+                  ph.packet_id});
+      ++queued_;
+      max_held_ = std::max(max_held_, held_.size());
     }
   }
-  {
-    std::ofstream out(stats);  // closed before _exit, which runs no destructors
-    out << "delay_ms " << delay_ms << "\njitter_ms " << jitter_ms << "\nqueued " << queued << "\nreleased " << released
-        << "\nheld_at_exit " << held.size() << "\nmax_held " << max_held << "\nsocket_overruns " << overruns << "\n";
+
+  int fd_, queue_num_;
+  double delay_ms_, jitter_ms_;
+  std::mt19937_64 random_;
+  std::uniform_real_distribution<double> hold_ms_;
+  std::priority_queue<Held, std::vector<Held>, std::greater<>> held_;
+  std::uint64_t queued_ = 0, released_ = 0, overruns_ = 0;
+  std::size_t max_held_ = 0;
+};
+
+// The holding process: never returns.
+[[noreturn]] void hold_loop(int fd, int ready_fd, double delay_ms, double jitter_ms, int queue_num,
+                            const std::filesystem::path& stats) {
+  const std::string bound = bind_queue(fd, queue_num);
+  const std::string answer = bound.empty() ? "ok" : bound;
+  (void)!write(ready_fd, answer.c_str(), answer.size());
+  close(ready_fd);
+  if (!bound.empty()) _exit(1);
+  Holder holder(fd, queue_num, delay_ms, jitter_ms);
+  std::vector<char> buf(1 << 16);
+  while (!g_stop) {
+    holder.release_due();
+    pollfd pfd{fd, POLLIN, 0};
+    if (poll(&pfd, 1, holder.poll_timeout_ms()) > 0) holder.receive(buf);
   }
+  holder.write_stats(stats);
   _exit(0);
 }
 

@@ -8,11 +8,13 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
+#include <memory>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -116,13 +118,14 @@ std::vector<Sample> csv_samples(const std::string& path, int dimensions, double 
   return out;
 }
 
-}  // namespace
+// What one `flocktrack target` publishes, and where.
+struct TargetRun {
+  std::vector<Sample> samples;
+  std::unique_ptr<transport::Participant> participant;
+  std::chrono::milliseconds wait{0}, world_timeout{0};
+};
 
-int target_command(int argc, const char* const* argv) {
-  io::CommandLine cl("flocktrack target",
-                     "An external target source: publishes the scenario's target motion (or --csv) on the DDS topic\n"
-                     "ft_target, one sample per step, for a flocktrack-world run with --target-from-topic.\n"
-                     "It paces itself by the world's RunStatus and exits when the run ends.");
+void declare_options(io::CommandLine& cl) {
   cl.option("scenario", "FILE", "scenario file (protobuf text): dt, steps and the built-in motion")
       .option("csv", "FILE", "publish this CSV instead: header t,x,y[,z],vx,vy[,vz], row k = step k (t = k*dt)")
       .option("steps", "K", "publish steps 0..K (default: the scenario's)")
@@ -132,74 +135,108 @@ int target_command(int argc, const char* const* argv) {
       .option("wait", "SECONDS", "give up when no world shows up for this long", "120")
       .option("world-timeout", "SECONDS", "exit when the world is silent this long after it showed up", "5")
       .option("log-level", "LEVEL", "trace, debug, info, warn, error", "info");
-  std::vector<Sample> samples;
-  std::unique_ptr<transport::Participant> participant;
-  std::chrono::milliseconds wait{0}, world_timeout{0};
+}
+
+// The samples and the participant; throws naming a bad option.
+TargetRun open_target_run(const io::CommandLine& cl) {
+  TargetRun run;
+  spdlog::set_default_logger(spdlog::stderr_color_st("flocktrack"));
+  spdlog::set_level(spdlog::level::from_str(cl.get("log-level")));
+  const io::Scenario scenario = io::load_scenario_file(cl.get("scenario"));
+  const int steps = static_cast<int>(cl.get_int_optional("steps", 1, scenario.steps).value_or(scenario.steps));
+  if (auto csv = cl.get_optional("csv")) run.samples = csv_samples(*csv, scenario.dimensions, scenario.dt, steps);
+  else run.samples = motion_samples(scenario, steps);
+  run.wait = std::chrono::milliseconds(cl.get_int("wait", 1, 86400) * 1000);
+  run.world_timeout = std::chrono::milliseconds(cl.get_int("world-timeout", 1, 86400) * 1000);
+  const auto range = transport::domain_ports::valid_domain_range();
+  const int domain = static_cast<int>(cl.get_int("domain", range.first, range.last));
+  const int max_participants =
+      static_cast<int>(cl.get_int("max-participants", 2, transport::domain_ports::kMaxParticipants));
+  run.participant = transport::create_participant(
+      cl.get("dds"), transport::ParticipantConfig::from_environment(domain, "target", max_participants));
+  return run;
+}
+
+// The world this source follows: the first one heard; its status alone counts.
+struct FollowedWorld {
+  bool heard = false;       // a plain flag, not std::optional: GCC 12 warns falsely on the latter here
+  std::uint64_t run_id = 0;
+  std::uint32_t step = 0;  // the latest step its status named
+  Clock::time_point last_heard = Clock::now();
+};
+
+// Takes the world's statuses; the exit code once the run is over for us
+// (done, aborted, never there or gone silent).
+std::optional<int> follow_status(transport::Reader<transport::RunStatus>& reader, FollowedWorld& world,
+                                 const TargetRun& run, std::uint32_t published) {
+  std::vector<transport::RunStatus> statuses;
+  reader.take(statuses);
+  for (const auto& s : statuses) {
+    if (!world.heard) {
+      world.heard = true;
+      world.run_id = s.run_id;
+      spdlog::info("target: following run {}", s.run_id);
+    }
+    if (s.run_id != world.run_id) continue;
+    world.last_heard = Clock::now();
+    if (s.phase == transport::RunPhase::Done) {
+      spdlog::info("target: the run is done at step {} ({} samples published)", s.step, published);
+      return 0;
+    }
+    if (s.phase == transport::RunPhase::Aborted) {
+      spdlog::error("target: the run ended at step {}: {}", s.step, s.reason);
+      return 1;
+    }
+    world.step = std::max(world.step, s.step);
+  }
+  if (!world.heard && Clock::now() - world.last_heard > run.wait) {
+    spdlog::error("target: no flocktrack world on this domain within {} s", run.wait.count() / 1000);
+    return 1;
+  }
+  if (world.heard && Clock::now() - world.last_heard > run.world_timeout) {
+    spdlog::error("target: the world has been silent for {} s", run.world_timeout.count() / 1000);
+    return 1;
+  }
+  return std::nullopt;
+}
+
+// Publishes at most kAhead steps past the world's status step until the run ends.
+int publish(TargetRun& run, const std::atomic<bool>& stop) {
+  auto status_reader = run.participant->create_reader<transport::RunStatus>();
+  auto writer = run.participant->create_writer<transport::TargetSample>();
+  FollowedWorld world;
+  std::uint32_t next = 0;
+  while (!stop.load()) {
+    run.participant->wait_for_data(std::chrono::milliseconds(20));
+    if (const auto code = follow_status(*status_reader, world, run, next)) return *code;
+    for (; world.heard && next < run.samples.size() && next <= world.step + kAhead; ++next) {
+      const Sample& s = run.samples[next];
+      writer->write({world.run_id, next, s.t, s.q, s.p});
+    }
+  }
+  spdlog::info("target: stopped after {} samples", next);
+  return 1;
+}
+
+}  // namespace
+
+int target_command(int argc, const char* const* argv) {
+  io::CommandLine cl("flocktrack target",
+                     "An external target source: publishes the scenario's target motion (or --csv) on the DDS topic\n"
+                     "ft_target, one sample per step, for a flocktrack-world run with --target-from-topic.\n"
+                     "It paces itself by the world's RunStatus and exits when the run ends.");
+  declare_options(cl);
+  TargetRun run;
   try {
     if (!cl.parse(argc, argv)) return 0;
-    spdlog::set_default_logger(spdlog::stderr_color_st("flocktrack"));
-    spdlog::set_level(spdlog::level::from_str(cl.get("log-level")));
-    const io::Scenario scenario = io::load_scenario_file(cl.get("scenario"));
-    const int steps =
-        static_cast<int>(cl.get_int_optional("steps", 1, scenario.steps).value_or(scenario.steps));
-    if (auto csv = cl.get_optional("csv")) samples = csv_samples(*csv, scenario.dimensions, scenario.dt, steps);
-    else samples = motion_samples(scenario, steps);
-    wait = std::chrono::milliseconds(cl.get_int("wait", 1, 86400) * 1000);
-    world_timeout = std::chrono::milliseconds(cl.get_int("world-timeout", 1, 86400) * 1000);
-    const auto range = transport::domain_ports::valid_domain_range();
-    const int domain = static_cast<int>(cl.get_int("domain", range.first, range.last));
-    const int max_participants =
-        static_cast<int>(cl.get_int("max-participants", 2, transport::domain_ports::kMaxParticipants));
-    participant = transport::create_participant(
-        cl.get("dds"), transport::ParticipantConfig::from_environment(domain, "target", max_participants));
+    run = open_target_run(cl);
   } catch (const std::exception& e) {
     std::cerr << "flocktrack target: " << e.what() << "\n";
     return 2;
   }
   const auto& stop = io::install_stop_handler();
   try {
-    auto status_reader = participant->create_reader<transport::RunStatus>();
-    auto writer = participant->create_writer<transport::TargetSample>();
-    std::optional<std::uint64_t> run_id;  // the first world heard; its status alone counts
-    std::uint32_t world_step = 0, next = 0;
-    auto last_heard = Clock::now();
-    std::vector<transport::RunStatus> statuses;
-    while (!stop.load()) {
-      participant->wait_for_data(std::chrono::milliseconds(20));
-      statuses.clear();
-      status_reader->take(statuses);
-      for (const auto& s : statuses) {
-        if (!run_id) {
-          run_id = s.run_id;
-          spdlog::info("target: following run {}", s.run_id);
-        }
-        if (s.run_id != *run_id) continue;
-        last_heard = Clock::now();
-        if (s.phase == transport::RunPhase::Done) {
-          spdlog::info("target: the run is done at step {} ({} samples published)", s.step, next);
-          return 0;
-        }
-        if (s.phase == transport::RunPhase::Aborted) {
-          spdlog::error("target: the run ended at step {}: {}", s.step, s.reason);
-          return 1;
-        }
-        world_step = std::max(world_step, s.step);
-      }
-      if (!run_id && Clock::now() - last_heard > wait) {
-        spdlog::error("target: no flocktrack world on this domain within {} s", wait.count() / 1000);
-        return 1;
-      }
-      if (run_id && Clock::now() - last_heard > world_timeout) {
-        spdlog::error("target: the world has been silent for {} s", world_timeout.count() / 1000);
-        return 1;
-      }
-      for (; run_id && next < samples.size() && next <= world_step + kAhead; ++next) {
-        const Sample& s = samples[next];
-        writer->write({*run_id, next, s.t, s.q, s.p});
-      }
-    }
-    spdlog::info("target: stopped after {} samples", next);
-    return 1;
+    return publish(run, stop);
   } catch (const std::exception& e) {
     std::cerr << "flocktrack target: " << e.what() << "\n";
     return 1;
