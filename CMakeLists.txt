@@ -42,6 +42,16 @@ add_subdirectory(world)
 add_subdirectory(agent)
 add_subdirectory(tools)
 add_subdirectory(bench)
+
+# `cmake --install <build> --prefix P`: the three programs in P/bin, side by
+# side as the launcher needs them, and an export set so another CMake project
+# can find them (find_package(flocktrack) -> flocktrack::flocktrack, ...). The
+# libraries are static and linked in, so they are not installed.
+include(GNUInstallDirs)
+install(TARGETS flocktrack flocktrack-world flocktrack-agent EXPORT flocktrackTargets
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(EXPORT flocktrackTargets NAMESPACE flocktrack:: FILE flocktrackConfig.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/flocktrack)
 option(FLOCKTRACK_BUILD_TESTS "Build the tests" ON)
 if(FLOCKTRACK_BUILD_TESTS)
   add_subdirectory(tests)
