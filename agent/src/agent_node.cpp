@@ -111,6 +111,12 @@ class Session {
       return fail("the run ended before this agent got an id (the world's " + std::to_string(config_.agents) +
                   " slots were taken)");
     if (w != Wait::Ready) return w;
+    // Done with the assignments: a reader left matched to the world's
+    // reliable assignment writer drew a heartbeat and acknowledgement storm
+    // through the whole join (~25,000 heartbeats a second at 120 agents,
+    // two thirds of the join's CPU). A drop is told by the world's step instead
+    // (take_all).
+    assignment_reader_.reset();
     spdlog::info("agent {}: joined as id {} ({} law, {} agents)", getpid(), id_, config_.law, config_.agents);
     // My body alone: a subtopic per agent, so discovery never shows me the others' body writers.
     body_reader_ = p_.create_reader<Body>({}, transport::body_subtopic(id_));
@@ -290,12 +296,17 @@ class Session {
       world_seen_ = Clock::now();
       if (s.phase == RunPhase::Aborted && !stop_.load())  // a run that did not complete is no success
         return fail("the world aborted the run" + (s.reason.empty() ? std::string() : ": " + s.reason));
+      // In lock-step the world cannot pass step k_ + 1 (or end) without this
+      // agent's control of step k_ unless it dropped this agent.
+      if (id_ >= 0 && (s.step > k_ + 1 || (s.phase == RunPhase::Done && s.step > k_)))
+        return fail("the world dropped this agent at step " + std::to_string(k_) + " (it went on to step " +
+                    std::to_string(s.step) + " without it); exiting");
       if (s.phase != RunPhase::Running) ended_ = true;
     }
     if (ended_ || stop_.load()) return Wait::Ended;
 
     assignments_.clear();
-    assignment_reader_->take(assignments_);
+    if (assignment_reader_) assignment_reader_->take(assignments_);
     for (const auto& a : assignments_) {
       if (a.token != token_) continue;
       if (id_ >= 0 && a.id != id_)
