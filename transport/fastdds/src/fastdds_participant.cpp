@@ -486,7 +486,7 @@ dds::DomainParticipantQos participant_qos(const ParticipantConfig& config, const
       auto [host, port] = split_host_port(s);
       eprosima::fastdds::rtps::RemoteServerAttributes server;
       eprosima::fastdds::rtps::get_server_client_default_guidPrefix(server_id++, server.guidPrefix);
-      server.metatrafficUnicastLocatorList.push_back(udp_locator(resolve_ipv4(host), port == 0 ? 11811 : port));
+      server.metatrafficUnicastLocatorList.push_back(udp_locator(resolve_ipv4(host), port == 0 ? fastdds::kDefaultDiscoveryServerPort : port));
       disc.m_DiscoveryServers.push_back(server);
     }
     return pq;

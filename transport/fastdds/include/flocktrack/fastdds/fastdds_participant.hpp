@@ -54,7 +54,10 @@ namespace fastdds {
 // PID (> 0) or throws std::runtime_error. Clients find it through
 // FLOCKTRACK_FASTDDS_DISCOVERY_SERVER=address:port. A run's server uses
 // domain_ports::discovery_server_port(domain), inside the domain's own ports.
-pid_t start_discovery_server(const std::string& address = "127.0.0.1", std::uint16_t port = 11811);
+// Fast DDS's own default server port: what a client uses for "host" without ":port".
+inline constexpr std::uint16_t kDefaultDiscoveryServerPort = 11811;
+pid_t start_discovery_server(const std::string& address = "127.0.0.1",
+                             std::uint16_t port = kDefaultDiscoveryServerPort);
 
 // SIGTERM, then SIGKILL after `grace_ms`; reaps the child. Safe on pid <= 0.
 void stop_discovery_server(pid_t pid, int grace_ms = 1000);
