@@ -14,8 +14,6 @@
 
 #include "process_memory.hpp"
 
-extern char** environ;
-
 namespace flocktrack::cli {
 namespace {
 
@@ -25,6 +23,7 @@ using Clock = std::chrono::steady_clock;
 // execve's argv: pointers into `argv`, null-terminated.
 std::vector<char*> exec_args(const std::vector<std::string>& argv) {
   std::vector<char*> args;
+  args.reserve(argv.size() + 1);
   for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
   return args;

@@ -15,8 +15,8 @@ namespace flocktrack::cli {
 struct Child {
   pid_t pid = -1;
   std::string name;
-  int exit_code = -1;  // -1 while running
-  rusage usage{};      // CPU time and peak RSS, once exited
+  int exit_code = -1;                         // -1 while running
+  rusage usage{};                             // CPU time and peak RSS, once exited
   long max_pss_kib = 0, max_private_kib = 0;  // sampled while it runs (process_memory.hpp)
 };
 

@@ -58,8 +58,12 @@ void Launch::wait_for_joins(int count, const std::atomic<bool>& stop) {
 pid_t Launch::spawn_agent(int i) {
   const std::string name = "agent-" + std::to_string(i);
   const std::string vendor = plan_.agent_dds[i % plan_.agent_dds.size()];
-  std::vector<std::string> args = {sibling("flocktrack-agent").string(), "--dds", vendor, "--domain",
-                                   std::to_string(plan_.domain), "--max-participants",
+  std::vector<std::string> args = {sibling("flocktrack-agent").string(),
+                                   "--dds",
+                                   vendor,
+                                   "--domain",
+                                   std::to_string(plan_.domain),
+                                   "--max-participants",
                                    std::to_string(plan_.agents + plan_.late + 10)};
   args.insert(args.end(), plan_.agent_options.begin(), plan_.agent_options.end());
   if (plan_.realtime()) args.insert(args.end(), {"--stats", (logs_ / (name + ".stats")).string()});

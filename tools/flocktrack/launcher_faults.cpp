@@ -38,7 +38,8 @@ Fault parse_fault(const std::string& option, const std::string& text, bool with_
   if (f.count < 1 || f.count > max_count)
     throw io::UsageError("--" + option + " " + text + ": K must be 1.." + std::to_string(max_count) + count_why);
   if (!(f.at_s >= 0.0 && f.at_s < end_s))
-    throw io::UsageError("--" + option + " " + text + ": T must be within the run, 0 <= T < " + (std::ostringstream() << end_s).str() + " s");
+    throw io::UsageError("--" + option + " " + text + ": T must be within the run, 0 <= T < " +
+                         (std::ostringstream() << end_s).str() + " s");
   if (with_duration && !(f.duration_s > 0.0 && f.duration_s <= 3600.0))
     throw io::UsageError("--" + option + " " + text + ": D must be > 0 and <= 3600 s");
   return f;
@@ -77,8 +78,8 @@ void FaultInjector::kill_victims(int step, const Launch& launch) {
 }
 
 void FaultInjector::pause_victims(int step, const Launch& launch) {
-  const auto until = Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                                        std::chrono::duration<double>(pause_->duration_s));
+  const auto until =
+      Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(pause_->duration_s));
   for (const auto& [id, pid] : victims(pause_->count, launch)) {
     kill(pid, SIGSTOP);
     paused_.push_back(id);

@@ -46,7 +46,7 @@ class FaultInjector {
 
  private:
   using Clock = std::chrono::steady_clock;
-  bool due(std::optional<Fault>& fault, double t);
+  static bool due(std::optional<Fault>& fault, double t);
   void start_joiners(int step, Launch& launch);
   void kill_victims(int step, const Launch& launch);
   void pause_victims(int step, const Launch& launch);

@@ -51,6 +51,7 @@ void openssl(const std::vector<std::string>& args, const fs::path& log) {
   std::vector<std::string> argv{"openssl"};
   argv.insert(argv.end(), args.begin(), args.end());
   std::vector<char*> c_argv;
+  c_argv.reserve(argv.size() + 1);
   for (auto& a : argv) c_argv.push_back(a.data());
   c_argv.push_back(nullptr);
   const pid_t pid = ::fork();
@@ -86,8 +87,8 @@ void write_file(const fs::path& path, const std::string& text) {
 
 // "YYYY-MM-DDThh:mm:ss" (UTC) of now + `days`.
 std::string utc_date(int days) {
-  const std::time_t t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now()) +
-                        static_cast<std::time_t>(days) * 86400;
+  const std::time_t t =
+      std::chrono::system_clock::to_time_t(std::chrono::system_clock::now()) + static_cast<std::time_t>(days) * 86400;
   std::tm tm{};
   ::gmtime_r(&t, &tm);
   char buf[32];
@@ -110,7 +111,8 @@ std::string governance_xml() {
      xsi:noNamespaceSchemaLocation="http://www.omg.org/spec/DDS-SECURITY/20170901/omg_shared_ca_governance.xsd">
   <domain_access_rules>
     <domain_rule>
-      )" + domains_xml() + R"(
+      )" +
+         domains_xml() + R"(
       <allow_unauthenticated_participants>false</allow_unauthenticated_participants>
       <enable_join_access_control>true</enable_join_access_control>
       <discovery_protection_kind>ENCRYPT</discovery_protection_kind>
@@ -159,11 +161,15 @@ std::string permissions_xml(const std::string& name) {
 <dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance"
      xsi:noNamespaceSchemaLocation="http://www.omg.org/spec/DDS-SECURITY/20170901/omg_shared_ca_permissions.xsd">
   <permissions>
-    <grant name="flocktrack_)" + name + R"(">
-      <subject_name>)" + subject_of(name) + R"(</subject_name>
-      <validity><not_before>)" + utc_date(-1) + "</not_before><not_after>" + utc_date(3650) +
+    <grant name="flocktrack_)" +
+         name + R"(">
+      <subject_name>)" +
+         subject_of(name) + R"(</subject_name>
+      <validity><not_before>)" +
+         utc_date(-1) + "</not_before><not_after>" + utc_date(3650) +
          R"(</not_after></validity>
-      )" + rule + R"(
+      )" +
+         rule + R"(
       <default>DENY</default>
     </grant>
   </permissions>
@@ -250,7 +256,8 @@ int pki_command(int argc, const char* const* argv) {
       if (a == "--help" || a == "-h") {
         std::cout << kHelp;
         return 0;
-      } else if (a == "--force") {
+      }
+      if (a == "--force") {
         force = true;
       } else if (a == "--agents") {
         if (i + 1 >= args.size()) throw UsageError("pki: --agents needs a value");

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 
 namespace flocktrack::cli {
@@ -9,7 +10,7 @@ namespace {
 
 std::string eta_text(int step, int total, double rate) {
   if (rate <= 0.0 || step >= total) return "";
-  const int s = static_cast<int>((total - step) / rate + 0.5);
+  const int s = static_cast<int>(std::lround((total - step) / rate));
   char buf[32];
   if (s >= 3600) std::snprintf(buf, sizeof buf, "ETA %dh%02dm", s / 3600, s % 3600 / 60);
   else std::snprintf(buf, sizeof buf, "ETA %dm%02ds", s / 60, s % 60);
@@ -19,9 +20,7 @@ std::string eta_text(int step, int total, double rate) {
 }  // namespace
 
 Progress::Progress(int total_steps)
-    : total_(total_steps),
-      terminal_(isatty(STDERR_FILENO) != 0),
-      start_(std::chrono::steady_clock::now()),
+    : total_(total_steps), terminal_(isatty(STDERR_FILENO) != 0), start_(std::chrono::steady_clock::now()),
       last_(start_) {}
 
 void Progress::update(int step, const std::string& extra) {
@@ -47,7 +46,7 @@ void Progress::update(int step, const std::string& extra) {
   std::fflush(stderr);
 }
 
-void Progress::finish() {
+void Progress::finish() const {
   if (terminal_) std::fputc('\n', stderr);
 }
 

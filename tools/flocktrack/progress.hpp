@@ -13,7 +13,7 @@ class Progress {
   explicit Progress(int total_steps);
   // Redraws the bar at most every 200 ms, or prints a line every 5 s.
   void update(int step, const std::string& extra = "");
-  void finish();
+  void finish() const;
 
  private:
   int total_;

@@ -28,18 +28,24 @@ const char* kHelp =
 
 const char* status_name(io::RecordCheck::Status s) {
   switch (s) {
-    case io::RecordCheck::Status::Whole: return "whole";
-    case io::RecordCheck::Status::Truncated: return "truncated";
-    case io::RecordCheck::Status::NotARecord: break;
+    case io::RecordCheck::Status::Whole:
+      return "whole";
+    case io::RecordCheck::Status::Truncated:
+      return "truncated";
+    case io::RecordCheck::Status::NotARecord:
+      break;
   }
   return "not a record";
 }
 
 int exit_code(io::RecordCheck::Status s) {
   switch (s) {
-    case io::RecordCheck::Status::Whole: return 0;
-    case io::RecordCheck::Status::Truncated: return 1;
-    case io::RecordCheck::Status::NotARecord: break;
+    case io::RecordCheck::Status::Whole:
+      return 0;
+    case io::RecordCheck::Status::Truncated:
+      return 1;
+    case io::RecordCheck::Status::NotARecord:
+      break;
   }
   return 2;
 }
@@ -61,10 +67,8 @@ void print_text(const std::filesystem::path& path, const io::RecordCheck& r) {
   std::cout << "  frames: " << r.frames << " whole (" << r.step_frames << " steps, " << r.dropped_ids.size()
             << " dropped" << (r.has_end ? ", end" : "") << "), " << r.valid_bytes << " of " << r.file_bytes
             << " bytes valid\n";
-  if (r.step_frames > 0)
-    std::cout << "  steps:  " << r.first_step << " .. " << r.last_step << "\n";
-  else
-    std::cout << "  steps:  none\n";
+  if (r.step_frames > 0) std::cout << "  steps:  " << r.first_step << " .. " << r.last_step << "\n";
+  else std::cout << "  steps:  none\n";
   std::cout << "  end:    "
             << (r.has_end ? (r.completed ? std::string("completed")
                                          : "not completed" + (r.end_reason.empty() ? "" : ": " + r.end_reason))
@@ -114,7 +118,7 @@ int record_command(int argc, const char* const* argv) {
     }
     if (a == "--json") {
       json = true;
-    } else if (a.rfind("-", 0) == 0 || !target.empty()) {
+    } else if (a.rfind('-', 0) == 0 || !target.empty()) {
       std::cerr << "flocktrack record: unexpected argument '" << a << "'\n\n" << kHelp;
       return 2;
     } else {
@@ -129,10 +133,8 @@ int record_command(int argc, const char* const* argv) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) path /= "record.pb";
   const io::RecordCheck r = io::check_record(path);
-  if (json)
-    print_json(r);
-  else
-    print_text(path, r);
+  if (json) print_json(r);
+  else print_text(path, r);
   if (r.status == io::RecordCheck::Status::NotARecord)
     std::cerr << "flocktrack record: " << path.string() << " is not a run record: " << r.problem << "\n";
   return exit_code(r.status);

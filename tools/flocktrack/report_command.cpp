@@ -41,6 +41,7 @@ int report_command(int argc, const char* const* argv, const char*) {
   std::vector<std::string> args = {python, script.string()};
   for (int i = 0; i < argc; ++i) args.emplace_back(argv[i]);
   std::vector<char*> c_args;
+  c_args.reserve(args.size() + 1);
   for (auto& a : args) c_args.push_back(a.data());
   c_args.push_back(nullptr);
   execv(python, c_args.data());

@@ -18,9 +18,9 @@
 #include <vector>
 
 #include "commands.hpp"
-#include "follow_run.hpp"
 #include "flocktrack/io/stop_signal.hpp"
 #include "flocktrack/transport/backend.hpp"
+#include "follow_run.hpp"
 #include "launch.hpp"
 #include "run_network.hpp"
 #include "run_options.hpp"
@@ -53,8 +53,7 @@ Supports start_supports(const RunPlan& plan, const fs::path& logs) {
 }
 
 // Starts, follows and stops the run's processes; the exit code.
-int run_processes(const RunPlan& plan, const fs::path& logs, DelayQueue& delay_queue,
-                  const std::atomic<bool>& stop) {
+int run_processes(const RunPlan& plan, const fs::path& logs, DelayQueue& delay_queue, const std::atomic<bool>& stop) {
   std::optional<Launch> launch;
   try {
     launch.emplace(plan, logs);

@@ -19,7 +19,8 @@ namespace fs = std::filesystem;
 void enter_own_namespace(const fs::path& log) {
   if (unshare(CLONE_NEWNET) != 0)
     throw std::runtime_error(std::string("--loss and --delay need a network namespace of their own: "
-                                         "unshare(CLONE_NEWNET): ") + std::strerror(errno) + " (run as root)");
+                                         "unshare(CLONE_NEWNET): ") +
+                             std::strerror(errno) + " (run as root)");
   if (run_tool({"ip", "link", "set", "lo", "up"}, log) != 0)
     throw std::runtime_error("'ip link set lo up' failed in the run's namespace; see " + log.string());
 }
@@ -29,7 +30,8 @@ void add_loss_rule(double probability, const fs::path& log) {
   char p[32];
   std::snprintf(p, sizeof p, "%.6f", probability);
   if (run_tool({"iptables", "-A", "INPUT", "-i", "lo", "-p", "udp", "-m", "statistic", "--mode", "random",
-                "--probability", p, "-j", "DROP"}, log) != 0)
+                "--probability", p, "-j", "DROP"},
+               log) != 0)
     throw std::runtime_error("--loss: iptables could not add the statistic DROP rule (Debian package iptables); see " +
                              log.string());
 }
@@ -38,7 +40,8 @@ void add_loss_rule(double probability, const fs::path& log) {
 // (delay_queue.hpp), already bound to the queue.
 void add_delay_rule(int queue_num, const fs::path& log) {
   if (run_tool({"iptables", "-A", "OUTPUT", "-o", "lo", "-p", "udp", "-j", "NFQUEUE", "--queue-num",
-                std::to_string(queue_num)}, log) != 0)
+                std::to_string(queue_num)},
+               log) != 0)
     throw std::runtime_error("--delay: iptables could not add the NFQUEUE rule; see " + log.string());
 }
 

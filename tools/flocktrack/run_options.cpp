@@ -34,11 +34,13 @@ void declare_options(io::CommandLine& cl) {
       .option("initial", "FILE.csv", "start from this state (id,qx,qy[,qz],px,py[,pz]); sets the agent count")
       .option("out", "DIR", "output folder (default: out/run-<scenario>-<law>)")
       .option("dds", "VENDOR", "DDS backend of world and agents: " + backends, transport::default_backend())
-      .option("agent-dds", "LIST", "comma-separated vendors the agents cycle through (mixed-vendor run), e.g. "
-                                   "fastdds,cyclonedds; default: --dds")
+      .option("agent-dds", "LIST",
+              "comma-separated vendors the agents cycle through (mixed-vendor run), e.g. "
+              "fastdds,cyclonedds; default: --dds")
       .option("domain", "D", "DDS domain id, 0..82 (default: a free one, claimed for the run, so runs never collide)")
-      .option("secure", "DIR",
-              "DDS Security with the key store `flocktrack pki init DIR --agents N` made (one vendor; docs/security.md)")
+      .option(
+          "secure", "DIR",
+          "DDS Security with the key store `flocktrack pki init DIR --agents N` made (one vendor; docs/security.md)")
       .option("join-timeout", "SECONDS", "how long the world waits for all agents",
               io::seconds_text(world_defaults.join_timeout))
       .option("agent-timeout", "SECONDS",
@@ -46,25 +48,32 @@ void declare_options(io::CommandLine& cl) {
               "is gone: a slow or paused agent costs time, never correctness)",
               io::seconds_text(world_defaults.agent_timeout))
       .option("stagger-ms", "MS", "pause between agent starts", "10")
-      .option("wave", "K", "start agents K at a time, each wave once the previous one has joined (0: all at once)", "20")
+      .option("wave", "K", "start agents K at a time, each wave once the previous one has joined (0: all at once)",
+              "20")
       .option("snapshot-every", "K", "write every agent's state every K steps",
               std::to_string(world_defaults.snapshot_every))
       .option("cells", "SIDE,MARGIN,SLACK[,REGION]",
               "agents' range-limited discovery cells (m, m, m, cells per region topic), passed to flocktrack-agent "
-              "(default: " + agent::cell_scheme_text(agent::AgentOptions{}.cells) + ")")
-      .option("mode", "MODE", "lockstep (bit-identical to flocktrack sim) or realtime (agents on their own clocks, "
-                              "the world on the scaled wall clock, zero-order hold of each control)", "lockstep")
+              "(default: " +
+                  agent::cell_scheme_text(agent::AgentOptions{}.cells) + ")")
+      .option("mode", "MODE",
+              "lockstep (bit-identical to flocktrack sim) or realtime (agents on their own clocks, "
+              "the world on the scaled wall clock, zero-order hold of each control)",
+              "lockstep")
       .option("time-scale", "S", "realtime: simulated seconds per wall second (0.1: ten times slower)", "1")
       .option("control-hz", "H", "realtime: control rate in simulated Hz (1/dt must be a multiple of it)", "50")
       .option("max-state-age", "MS", "realtime: agents use no neighbour state older than this (simulated ms)", "100")
       .option("kill", "K@T", "SIGKILL K agents (the highest ids) at simulated time T seconds")
-      .option("join", "K@T", "realtime: start K more agent processes at simulated time T s; the world gives them "
-                             "the next ids and places them at the flock's rear")
+      .option("join", "K@T",
+              "realtime: start K more agent processes at simulated time T s; the world gives them "
+              "the next ids and places them at the flock's rear")
       .option("pause", "K@T,D", "SIGSTOP K agents (the highest ids not killed) at simulated time T for D wall seconds")
-      .option("loss", "P", "drop P (0..1) of every UDP datagram, in a network namespace the launcher creates "
-                           "(needs root and iptables; the host's interfaces are not touched)")
-      .option("delay", "MS[,JITTER]", "hold every UDP datagram MS +- JITTER ms (uniform; simulated ms in realtime, "
-                                      "wall ms in lockstep) in the launcher's network namespace (NFQUEUE; root)");
+      .option("loss", "P",
+              "drop P (0..1) of every UDP datagram, in a network namespace the launcher creates "
+              "(needs root and iptables; the host's interfaces are not touched)")
+      .option("delay", "MS[,JITTER]",
+              "hold every UDP datagram MS +- JITTER ms (uniform; simulated ms in realtime, "
+              "wall ms in lockstep) in the launcher's network namespace (NFQUEUE; root)");
 }
 
 // --scenario, --law, --agents and --initial (which sets the agent count).
@@ -96,8 +105,9 @@ void use_key_store(const std::string& dir, int agents, std::size_t vendor_count)
                          " agent identities there (make one: flocktrack pki init " + dir + " --agents " +
                          std::to_string(agents) + ")");
   if (vendor_count > 1)
-    throw io::UsageError("--secure with two vendors: secured Cyclone DDS <-> Fast DDS handshakes fail when Fast DDS "
-                         "2.9 begins them (Fast DDS #3802, Cyclone #701); use one --dds");
+    throw io::UsageError(
+        "--secure with two vendors: secured Cyclone DDS <-> Fast DDS handshakes fail when Fast DDS "
+        "2.9 begins them (Fast DDS #3802, Cyclone #701); use one --dds");
   setenv("FLOCKTRACK_DDS_SECURITY", keys.c_str(), 1);
   setenv("FLOCKTRACK_FASTDDS_DISCOVERY", "peers", 1);
 }
@@ -108,8 +118,8 @@ void read_vendors(const io::CommandLine& cl, RunPlan& plan) {
   const auto built = transport::built_backends();
   auto check_vendor = [&](const std::string& v) {
     if (std::find(built.begin(), built.end(), v) == built.end())
-      throw io::UsageError("DDS vendor '" + v + "' is not built into this flocktrack (built: " +
-                           transport::built_backends_text() + ")");
+      throw io::UsageError("DDS vendor '" + v +
+                           "' is not built into this flocktrack (built: " + transport::built_backends_text() + ")");
   };
   check_vendor(plan.dds);
   std::stringstream list(cl.get_optional("agent-dds").value_or(plan.dds));
@@ -139,11 +149,28 @@ void claim_domain(const io::CommandLine& cl, RunPlan& plan) {
 // flocktrack-world's argv for a lock-step run (--mode and --join add theirs).
 void read_world_args(const io::CommandLine& cl, RunPlan& plan) {
   plan.out_dir = cl.get_optional("out").value_or("out/run-" + plan.scenario.name + "-" + plan.law);
-  plan.world_args = {sibling("flocktrack-world").string(), "--scenario", cl.get("scenario"), "--law", plan.law,
-                     "--agents", std::to_string(plan.agents), "--out", plan.out_dir, "--dds", plan.dds, "--domain",
-                     std::to_string(plan.domain), "--max-participants", std::to_string(plan.agents + 10),
-                     "--join-timeout", cl.get("join-timeout"), "--agent-timeout", cl.get("agent-timeout"),
-                     "--snapshot-every", cl.get("snapshot-every"), "--progress"};
+  plan.world_args = {sibling("flocktrack-world").string(),
+                     "--scenario",
+                     cl.get("scenario"),
+                     "--law",
+                     plan.law,
+                     "--agents",
+                     std::to_string(plan.agents),
+                     "--out",
+                     plan.out_dir,
+                     "--dds",
+                     plan.dds,
+                     "--domain",
+                     std::to_string(plan.domain),
+                     "--max-participants",
+                     std::to_string(plan.agents + 10),
+                     "--join-timeout",
+                     cl.get("join-timeout"),
+                     "--agent-timeout",
+                     cl.get("agent-timeout"),
+                     "--snapshot-every",
+                     cl.get("snapshot-every"),
+                     "--progress"};
   if (auto initial = cl.get_optional("initial")) plan.world_args.insert(plan.world_args.end(), {"--initial", *initial});
   if (auto k = cl.get_int_optional("steps", 1, plan.scenario.steps)) {
     plan.world_args.insert(plan.world_args.end(), {"--steps", std::to_string(*k)});
@@ -176,8 +203,9 @@ void read_join(const io::CommandLine& cl, RunPlan& plan, double end_s) {
   const auto j = cl.get_optional("join");
   if (!j) return;
   if (!plan.realtime())
-    throw io::UsageError("--join works in --mode realtime only: a lock-step run must equal flocktrack sim bit "
-                         "for bit, and sim has no joins (docs/realtime.md)");
+    throw io::UsageError(
+        "--join works in --mode realtime only: a lock-step run must equal flocktrack sim bit "
+        "for bit, and sim has no joins (docs/realtime.md)");
   plan.join_fault = parse_fault("join", *j, false, 10000 - plan.agents, " (at most 10000 agents in all)", end_s);
   if (plan.join_fault->at_s <= 0.0) throw io::UsageError("--join " + *j + ": T must be > 0 (at 0, use --agents)");
   plan.late = plan.join_fault->count;
@@ -192,7 +220,8 @@ void read_join(const io::CommandLine& cl, RunPlan& plan, double end_s) {
 void read_faults(const io::CommandLine& cl, RunPlan& plan) {
   const double end_s = plan.scenario.steps * plan.scenario.dt;
   const std::string one_stays = " (one agent must stay)";
-  if (auto k = cl.get_optional("kill")) plan.kill_fault = parse_fault("kill", *k, false, plan.agents - 1, one_stays, end_s);
+  if (auto k = cl.get_optional("kill"))
+    plan.kill_fault = parse_fault("kill", *k, false, plan.agents - 1, one_stays, end_s);
   if (auto p = cl.get_optional("pause"))
     plan.pause_fault = parse_fault("pause", *p, true, plan.agents - 1, one_stays, end_s);
   read_join(cl, plan, end_s);

@@ -113,12 +113,11 @@ void write_process_costs(const fs::path& logs, const std::vector<Child>& childre
   costs << "name,pid,exit_code,cpu_user_s,cpu_sys_s,max_rss_kib,max_pss_kib,max_private_kib\n";
   for (const Child& c : children)
     costs << c.name << "," << c.pid << "," << c.exit_code << "," << seconds(c.usage.ru_utime) << ","
-          << seconds(c.usage.ru_stime) << "," << c.usage.ru_maxrss << "," << c.max_pss_kib << ","
-          << c.max_private_kib << "\n";
+          << seconds(c.usage.ru_stime) << "," << c.usage.ru_maxrss << "," << c.max_pss_kib << "," << c.max_private_kib
+          << "\n";
 }
 
-void add_launcher_fields(const RunPlan& plan, const FaultInjector& faults, const Launch& launch,
-                         const fs::path& logs) {
+void add_launcher_fields(const RunPlan& plan, const FaultInjector& faults, const Launch& launch, const fs::path& logs) {
   const std::vector<int> joined = joined_ids(faults, launch);
   if (plan.join_fault && joined.size() != static_cast<std::size_t>(plan.late))
     std::cerr << "flocktrack run: only " << joined.size() << " of " << plan.late << " joining agents got an id\n";

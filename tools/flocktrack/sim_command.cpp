@@ -29,7 +29,10 @@ SimSetup parse_sim_args(int argc, const char* const* argv, bool& help_shown) {
                      "Runs a scenario in the in-process reference engine (all agents in one process) and writes\n"
                      "metrics.csv, summary.json, final_state.csv, snapshots.csv and record.pb to --out.");
   cl.option("scenario", "FILE", "scenario file (protobuf text, e.g. scenarios/sine.pbtxt)")
-      .option("law", "LAW", "control law: nocom (eq. 9), single (eq. 13), multi (eq. 14) or consensus (eq. 13 with a consensus estimate of the CoM)", "multi")
+      .option("law", "LAW",
+              "control law: nocom (eq. 9), single (eq. 13), multi (eq. 14) or consensus (eq. 13 with a consensus "
+              "estimate of the CoM)",
+              "multi")
       .option("agents", "N", "number of agents (overrides the scenario's n)")
       .option("seed", "S", "seed of the initial state (overrides the scenario's seed)")
       .option("initial", "FILE.csv", "start from this state (id,qx,qy[,qz],px,py[,pz]) instead of the seed")
@@ -117,8 +120,7 @@ int sim_command(int argc, const char* const* argv) {
         progress.finish();
         return diverged(sim->agents(), e);  // advance() left the state at step k - 1
       }
-      recorder.record_step(k, sim->time(), sim->metrics(), setup.scenario.target->position(sim->time()),
-                           sim->agents());
+      recorder.record_step(k, sim->time(), sim->metrics(), setup.scenario.target->position(sim->time()), sim->agents());
       progress.update(k);
     }
     progress.finish();

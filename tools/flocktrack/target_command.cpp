@@ -159,7 +159,7 @@ TargetRun open_target_run(const io::CommandLine& cl) {
 
 // The world this source follows: the first one heard; its status alone counts.
 struct FollowedWorld {
-  bool heard = false;       // a plain flag, not std::optional: GCC 12 warns falsely on the latter here
+  bool heard = false;  // a plain flag, not std::optional: GCC 12 warns falsely on the latter here
   std::uint64_t run_id = 0;
   std::uint32_t step = 0;  // the latest step its status named
   Clock::time_point last_heard = Clock::now();

@@ -28,7 +28,7 @@ class WorldOutput {
   std::optional<int> id_of(pid_t pid) const;
 
  private:
-  void handle(const std::string& line, const std::function<void(int)>& on_progress);
+  void handle(const std::string& text, const std::function<void(int)>& on_progress);
 
   int fd_;
   std::string buffer_;  // a line not yet whole

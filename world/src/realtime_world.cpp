@@ -15,18 +15,17 @@
 #include "flocktrack/common/initial_state.hpp"
 #include "flocktrack/io/append_file.hpp"
 #include "flocktrack/io/run_recorder.hpp"
+#include "flocktrack/target/motion.hpp"
 #include "flocktrack/world/agent_liveness.hpp"
 #include "flocktrack/world/load_accounting.hpp"
 #include "flocktrack/world/simulation.hpp"
-#include "flocktrack/target/motion.hpp"
 
 namespace flocktrack::world {
 
 int body_every_steps(double control_hz, double dt) {
   const double steps = 1.0 / (control_hz * dt);
   const double whole = std::round(steps);
-  if (!(control_hz > 0.0) || !std::isfinite(steps) || whole < 1.0 || std::abs(steps - whole) > 1e-6 * whole)
-  {
+  if (!(control_hz > 0.0) || !std::isfinite(steps) || whole < 1.0 || std::abs(steps - whole) > 1e-6 * whole) {
     std::ostringstream why;
     why << "--control-hz " << control_hz << " is not a whole divisor of the scenario's step rate 1/dt = " << 1.0 / dt
         << " Hz (1/(H*dt) = " << steps << " steps)";
@@ -83,11 +82,11 @@ struct Slot {
   std::string host;
   std::optional<LocalProcess> local;
   std::unique_ptr<transport::Writer<Body>> body_writer;
-  std::optional<Control> held;    // the newest control: applied until a newer one arrives
-  bool fresh = false;             // a new control since the last body
+  std::optional<Control> held;     // the newest control: applied until a newer one arrives
+  bool fresh = false;              // a new control since the last body
   Clock::time_point last_control;  // wall time of the newest control (or of the first body)
   bool dropped = false;
-  int joined_at = -1;              // the step a late joiner entered the flock (-1: joined before the start)
+  int joined_at = -1;  // the step a late joiner entered the flock (-1: joined before the start)
   bool first_control_logged = false;
 };
 
@@ -160,8 +159,10 @@ class RealtimeSession {
       join_reader_->take(joins);
       for (const auto& j : joins) admit(j);
     }
-    spdlog::info("world: all {} agents joined in {:.2f} s (real-time: {} Hz controls, a body every {} steps, "
-                 "time scale {})", n_, seconds_since(run_start_), rt_.control_hz, body_every_, rt_.time_scale);
+    spdlog::info(
+        "world: all {} agents joined in {:.2f} s (real-time: {} Hz controls, a body every {} steps, "
+        "time scale {})",
+        n_, seconds_since(run_start_), rt_.control_hz, body_every_, rt_.time_scale);
     return Ok;
   }
 
@@ -219,9 +220,10 @@ class RealtimeSession {
     slots_[id].last_control = Clock::now();
     slots_[id].joined_at = k;
     joined_late_.push_back(id);
-    spdlog::warn("world: agent {} joined late at step {}, placed at the flock's rear: q = [{:.3f}, {:.3f}, {:.3f}], "
-                 "p = [{:.3f}, {:.3f}, {:.3f}]", id, k, joiner.q.x(), joiner.q.y(), joiner.q.z(), joiner.p.x(),
-                 joiner.p.y(), joiner.p.z());
+    spdlog::warn(
+        "world: agent {} joined late at step {}, placed at the flock's rear: q = [{:.3f}, {:.3f}, {:.3f}], "
+        "p = [{:.3f}, {:.3f}, {:.3f}]",
+        id, k, joiner.q.x(), joiner.q.y(), joiner.q.z(), joiner.p.x(), joiner.p.y(), joiner.p.z());
     return true;
   }
 
@@ -274,7 +276,8 @@ class RealtimeSession {
         next_liveness_ = now + kLivenessEvery;
       }
       if (now >= due) break;
-      p_.wait_for_data(std::max(milliseconds(1), std::min(milliseconds(50), std::chrono::ceil<milliseconds>(due - now))));
+      p_.wait_for_data(
+          std::max(milliseconds(1), std::min(milliseconds(50), std::chrono::ceil<milliseconds>(due - now))));
     }
     const double lag_ms = std::chrono::duration<double, std::milli>(Clock::now() - due).count();
     lag_.add(lag_ms);
@@ -285,11 +288,11 @@ class RealtimeSession {
     for (const AgentState& a : sim_->agents()) {
       const Slot& slot = slots_[a.id];
       if (!slot.held) {
-        u.push_back(Vec::Zero());
+        u.emplace_back(Vec::Zero());
         continue;
       }
       control_age_.add((k - static_cast<double>(slot.held->step)) * scenario_.dt * 1000.0);
-      u.push_back(Vec(slot.held->u[0], slot.held->u[1], slot.held->u[2]));
+      u.emplace_back(slot.held->u[0], slot.held->u[1], slot.held->u[2]);
     }
     try {
       sim_->advance(u);
@@ -301,8 +304,8 @@ class RealtimeSession {
     io::StepExtras extras;
     extras.alive = static_cast<int>(sim_->agents().size());
     extras.step_wall_s = seconds_since(step_start);
-    recorder_->record_step(step_index(), sim_time(), sim_->metrics(),
-                           scenario_.target->position(sim_time()), sim_->agents(), extras);
+    recorder_->record_step(step_index(), sim_time(), sim_->metrics(), scenario_.target->position(sim_time()),
+                           sim_->agents(), extras);
     if (step_index() % body_every_ == 0 || step_index() == scenario_.steps)
       print_line("progress " + std::to_string(step_index()) + " " + std::to_string(scenario_.steps) + " " +
                  std::to_string(sim_->agents().size()));
@@ -323,7 +326,8 @@ class RealtimeSession {
     truth.assign(slots_.size(), 0);
     const auto agents = sim_->agents();
     const NeighbourLists& nb = sim_->neighbours();
-    for (std::size_t i = 0; i < agents.size(); ++i) truth[agents[i].id] = static_cast<int>(nb.of(static_cast<int>(i)).size());
+    for (std::size_t i = 0; i < agents.size(); ++i)
+      truth[agents[i].id] = static_cast<int>(nb.of(static_cast<int>(i)).size());
     while (truth_.size() > 256) truth_.erase(truth_.begin());
     for (const AgentState& a : agents) {
       Body b;
@@ -394,7 +398,8 @@ class RealtimeSession {
       if (slot.local && probe(*slot.local) == Liveness::Dead)
         why = "its process (pid " + std::to_string(slot.pid) + ") is gone";
       else if (now - slot.last_control > (slot.held ? options_.agent_timeout : options_.join_timeout))
-        why = "no new control for " + std::to_string(std::chrono::duration_cast<milliseconds>(now - slot.last_control).count()) + " ms";
+        why = "no new control for " +
+              std::to_string(std::chrono::duration_cast<milliseconds>(now - slot.last_control).count()) + " ms";
       if (why.empty()) continue;
       if (sim_->agents().size() == 1) {
         reason_ = "no agent left at step " + std::to_string(k) + " (the last one: " + why + ")";
@@ -449,7 +454,7 @@ class RealtimeSession {
     while (Clock::now() < until) p_.wait_for_data(milliseconds(50));
   }
 
-  void print_line(const std::string& line) {
+  void print_line(const std::string& line) const {
     if (!options_.progress_lines) return;
     std::fputs((line + "\n").c_str(), stdout);
     std::fflush(stdout);
@@ -482,7 +487,8 @@ class RealtimeSession {
     extras.raw("dropped_agents", dropped_json + "]");
     extras.integer("agents_final", static_cast<std::int64_t>(sim_->agents().size()));
     std::string joined_json = "[";
-    for (std::size_t i = 0; i < joined_late_.size(); ++i) joined_json += (i ? ", " : "") + std::to_string(joined_late_[i]);
+    for (std::size_t i = 0; i < joined_late_.size(); ++i)
+      joined_json += (i ? ", " : "") + std::to_string(joined_late_[i]);
     extras.raw("joined_late", joined_json + "]");
     extras.integer("join_requests_refused", static_cast<std::int64_t>(refused_.size()));
     extras.number("join_s", std::chrono::duration<double>(stepping_start_ - run_start_).count());

@@ -22,8 +22,8 @@
 namespace flocktrack::agent {
 
 struct RealtimeAgentOptions {
-  double control_hz = 50.0;     // control rate in simulated time (the world's body rate)
-  double time_scale = 1.0;      // simulated seconds per wall second
+  double control_hz = 50.0;         // control rate in simulated time (the world's body rate)
+  double time_scale = 1.0;          // simulated seconds per wall second
   double max_state_age_ms = 100.0;  // simulated ms: older neighbour states are not used
   // Written at exit: the ages of the states used ("state_age_ms <ms> <count>"
   // lines) and the controls sent, for the launcher's summary.
