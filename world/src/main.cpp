@@ -2,9 +2,14 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
-#include <cstdlib>
+#include <atomic>
+#include <chrono>
 #include <csignal>
+#include <cstdlib>
 #include <iostream>
+#include <memory>
+#include <stdexcept>
+#include <string>
 
 #include "flocktrack/io/cli.hpp"
 #include "flocktrack/io/state_csv.hpp"
@@ -14,13 +19,19 @@
 #include "flocktrack/world/realtime_world.hpp"
 #include "flocktrack/world/world_node.hpp"
 
-int main(int argc, char** argv) {
-  using namespace flocktrack;
-  io::CommandLine cl("flocktrack-world",
-                     "The world of a distributed flocktrack run: waits for --agents agent processes on the DDS\n"
-                     "domain, runs the scenario in lock-step and writes metrics.csv, summary.json,\n"
-                     "final_state.csv, snapshots.csv, load.csv and record.pb to --out.\n"
-                     "Network (env): FLOCKTRACK_DDS_INTERFACE, FLOCKTRACK_DDS_PEERS, FLOCKTRACK_DDS_MULTICAST.");
+namespace flocktrack {
+namespace {
+
+// What one flocktrack-world runs, every option checked.
+struct WorldRun {
+  io::Scenario scenario;
+  world::WorldOptions options;
+  world::RealtimeWorldOptions realtime;
+  bool realtime_mode = false;
+  std::unique_ptr<transport::Participant> participant;
+};
+
+void declare_options(io::CommandLine& cl) {
   const world::WorldOptions defaults;
   cl.option("scenario", "FILE", "scenario file (protobuf text)")
       .option("law", "LAW", std::string(kLawChoices), "multi")
@@ -32,91 +43,150 @@ int main(int argc, char** argv) {
       .option("secure", "DIR", "DDS Security with this key store (flocktrack pki init; docs/security.md)")
       .option("domain", "D", "DDS domain id, 0..82", "0")
       .option("max-participants", "N", "participants the run may have (sizes discovery; default agents + 10)")
-      .option("join-timeout", "SECONDS", "wait this long for all agents to join", io::seconds_text(defaults.join_timeout))
+      .option("join-timeout", "SECONDS", "wait this long for all agents to join",
+              io::seconds_text(defaults.join_timeout))
       .option("agent-timeout", "SECONDS",
               "drop a remote agent (another host or container) whose control is this late; local agents are "
-              "dropped only when their process is gone", io::seconds_text(defaults.agent_timeout))
+              "dropped only when their process is gone",
+              io::seconds_text(defaults.agent_timeout))
       .option("snapshot-every", "K", "write every agent's state every K steps", std::to_string(defaults.snapshot_every))
-      .option("mode", "MODE", "lockstep (bit-identical to flocktrack sim), or realtime: integrate on the scaled "
-                              "wall clock, holding each agent's newest control", "lockstep")
-      .option("control-hz", "H", "realtime: bodies (and so controls) per simulated second; 1/dt must be a multiple", "50")
+      .option("mode", "MODE",
+              "lockstep (bit-identical to flocktrack sim), or realtime: integrate on the scaled "
+              "wall clock, holding each agent's newest control",
+              "lockstep")
+      .option("control-hz", "H", "realtime: bodies (and so controls) per simulated second; 1/dt must be a multiple",
+              "50")
       .option("time-scale", "S", "realtime: simulated seconds per wall second (0.1: ten times slower)", "1")
-      .option("late-joins", "K", "realtime: admit up to K more agents once the run has started (they start at the "
-                                 "flock's rear); lock-step refuses late joins", "0")
-      .flag("target-from-topic", "lockstep: take the target's state from the ft_target topic (written by another "
-                                 "program, e.g. `flocktrack target`) instead of the scenario's motion")
-      .option("target-timeout", "SECONDS", "--target-from-topic: end the run when a step's target sample has not "
-                                           "come for this long", io::seconds_text(defaults.target_timeout))
+      .option("late-joins", "K",
+              "realtime: admit up to K more agents once the run has started (they start at the "
+              "flock's rear); lock-step refuses late joins",
+              "0")
+      .flag("target-from-topic",
+            "lockstep: take the target's state from the ft_target topic (written by another "
+            "program, e.g. `flocktrack target`) instead of the scenario's motion")
+      .option("target-timeout", "SECONDS",
+              "--target-from-topic: end the run when a step's target sample has not "
+              "come for this long",
+              io::seconds_text(defaults.target_timeout))
       .flag("progress", "print 'progress <step> <steps> <alive>' lines on stdout")
       .option("log-level", "LEVEL", "trace, debug, info, warn, error", "info");
-  std::unique_ptr<io::Scenario> scenario;
-  world::WorldOptions options;
-  world::RealtimeWorldOptions realtime;
-  bool realtime_mode = false;
-  std::unique_ptr<transport::Participant> participant;
+}
+
+// --name as a duration in (0, 86400] seconds; throws naming the bad value.
+std::chrono::milliseconds positive_seconds(const io::CommandLine& cl, const std::string& name) {
+  const double seconds = cl.get_double(name);
+  if (!(seconds > 0.0 && seconds <= 86400.0))
+    throw io::UsageError("--" + name + " must be > 0 and <= 86400 seconds, got " + cl.get(name));
+  return std::chrono::milliseconds(static_cast<long long>(seconds * 1000));
+}
+
+Law read_law(const io::CommandLine& cl) {
+  const auto law = parse_law(cl.get("law"));
+  if (!law) throw io::UsageError("--law must be " + std::string(kLawChoices) + ", got '" + cl.get("law") + "'");
+  return *law;
+}
+
+// --agents, --steps and --initial applied to the scenario (and the initial state).
+void size_the_run(const io::CommandLine& cl, io::Scenario& scenario, world::WorldOptions& options) {
+  if (auto n = cl.get_int_optional("agents", 1, 10000)) scenario.agents = static_cast<int>(*n);
+  if (auto k = cl.get_int_optional("steps", 1, scenario.steps)) scenario.steps = static_cast<int>(*k);
+  if (auto initial = cl.get_optional("initial")) {
+    options.initial = io::read_state_csv(*initial, scenario.dimensions);
+    if (cl.has("agents") && static_cast<int>(options.initial.size()) != scenario.agents)
+      throw io::UsageError("--agents " + std::to_string(scenario.agents) + " disagrees with the " +
+                           std::to_string(options.initial.size()) + " agents of --initial " + *initial);
+    scenario.agents = static_cast<int>(options.initial.size());
+  }
+}
+
+// Output, vendor, timeouts and what the world writes.
+void read_world_options(const io::CommandLine& cl, world::WorldOptions& options) {
+  options.out = cl.get("out");
+  options.dds = cl.get("dds");
+  options.join_timeout = std::chrono::milliseconds(cl.get_int("join-timeout", 1, 86400) * 1000);
+  options.agent_timeout = positive_seconds(cl, "agent-timeout");
+  options.snapshot_every = static_cast<int>(cl.get_int("snapshot-every", 0, 1000000000));
+  options.progress_lines = cl.flag_set("progress");
+}
+
+// --mode and the options that belong to one mode only (refused in the other).
+void read_mode_options(const io::CommandLine& cl, WorldRun& run) {
+  const std::string mode = cl.get("mode");
+  if (mode != "lockstep" && mode != "realtime")
+    throw io::UsageError("--mode must be lockstep or realtime, got '" + mode + "'");
+  run.realtime_mode = mode == "realtime";
+  run.options.target_from_topic = cl.flag_set("target-from-topic");
+  if (run.options.target_from_topic && run.realtime_mode)
+    throw io::UsageError("--target-from-topic works in --mode lockstep only");
+  run.options.target_timeout = positive_seconds(cl, "target-timeout");
+  run.realtime.control_hz = cl.get_double("control-hz");
+  run.realtime.time_scale = cl.get_double("time-scale");
+  if (!(run.realtime.time_scale > 0.0 && run.realtime.time_scale <= 1000.0))
+    throw io::UsageError("--time-scale must be > 0 and <= 1000, got " + cl.get("time-scale"));
+  run.realtime.late_joins = static_cast<int>(cl.get_int("late-joins", 0, 10000));
+  if (run.realtime.late_joins > 0 && !run.realtime_mode)
+    throw io::UsageError(
+        "--late-joins works in --mode realtime only: a lock-step run is checked bit for bit "
+        "against flocktrack sim, which has no joins");
+  if (!run.realtime_mode) return;
+  try {
+    world::body_every_steps(run.realtime.control_hz, run.scenario.dt);
+  } catch (const std::invalid_argument& e) {
+    throw io::UsageError(e.what());
+  }
+}
+
+std::unique_ptr<transport::Participant> open_participant(const io::CommandLine& cl, const std::string& dds,
+                                                         int agents) {
+  const auto range = transport::domain_ports::valid_domain_range();
+  const int domain = static_cast<int>(cl.get_int("domain", range.first, range.last));
+  const int max_participants = static_cast<int>(
+      cl.get_int_optional("max-participants", 2, transport::domain_ports::kMaxParticipants).value_or(agents + 10));
+  auto config = transport::ParticipantConfig::from_environment(domain, "world", max_participants);
+  // Every agent's control and acknowledgements reach the world in the same
+  // instant: with the default buffer it dropped thousands of datagrams per run.
+  config.receive_buffer_bytes = 4 << 20;
+  if (auto keys = cl.get_optional("secure")) setenv("FLOCKTRACK_DDS_SECURITY", keys->c_str(), 1);
+  return transport::create_participant(dds, config);
+}
+
+// The scenario, the options and the participant; throws naming a bad option.
+WorldRun open_world_run(const io::CommandLine& cl) {
+  WorldRun run;
+  // Logs go to stderr: stdout carries the progress lines the launcher reads.
+  spdlog::set_default_logger(spdlog::stderr_color_st("flocktrack"));
+  spdlog::set_level(spdlog::level::from_str(cl.get("log-level")));
+  run.scenario = io::load_scenario_file(cl.get("scenario"));
+  run.options.law = read_law(cl);
+  size_the_run(cl, run.scenario, run.options);
+  read_world_options(cl, run.options);
+  read_mode_options(cl, run);
+  run.participant = open_participant(cl, run.options.dds, run.scenario.agents);
+  return run;
+}
+
+int run_world(WorldRun& run, const std::atomic<bool>& stop) {
+  if (run.realtime_mode)
+    return world::run_realtime_world(*run.participant, run.scenario, run.options, run.realtime, stop);
+  world::WorldNode node(*run.participant, run.scenario, run.options);
+  return node.run(stop);
+}
+
+}  // namespace
+}  // namespace flocktrack
+
+int main(int argc, char** argv) {
+  using flocktrack::io::CommandLine;
+  CommandLine cl("flocktrack-world",
+                 "The world of a distributed flocktrack run: waits for --agents agent processes on the DDS\n"
+                 "domain, runs the scenario in lock-step and writes metrics.csv, summary.json,\n"
+                 "final_state.csv, snapshots.csv, load.csv and record.pb to --out.\n"
+                 "Network (env): FLOCKTRACK_DDS_INTERFACE, FLOCKTRACK_DDS_PEERS, FLOCKTRACK_DDS_MULTICAST.");
+  flocktrack::declare_options(cl);
+  flocktrack::WorldRun run;
   try {
     if (!cl.parse(argc - 1, argv + 1)) return 0;
-    // Logs go to stderr: stdout carries the progress lines the launcher reads.
-    spdlog::set_default_logger(spdlog::stderr_color_st("flocktrack"));
-    spdlog::set_level(spdlog::level::from_str(cl.get("log-level")));
-    scenario = std::make_unique<io::Scenario>(io::load_scenario_file(cl.get("scenario")));
-    const auto law = parse_law(cl.get("law"));
-    if (!law) throw io::UsageError("--law must be " + std::string(kLawChoices) + ", got '" + cl.get("law") + "'");
-    options.law = *law;
-    if (auto n = cl.get_int_optional("agents", 1, 10000)) scenario->agents = static_cast<int>(*n);
-    if (auto k = cl.get_int_optional("steps", 1, scenario->steps)) scenario->steps = static_cast<int>(*k);
-    if (auto initial = cl.get_optional("initial")) {
-      options.initial = io::read_state_csv(*initial, scenario->dimensions);
-      if (cl.has("agents") && static_cast<int>(options.initial.size()) != scenario->agents)
-        throw io::UsageError("--agents " + std::to_string(scenario->agents) + " disagrees with the " +
-                             std::to_string(options.initial.size()) + " agents of --initial " + *initial);
-      scenario->agents = static_cast<int>(options.initial.size());
-    }
-    options.out = cl.get("out");
-    options.dds = cl.get("dds");
-    options.join_timeout = std::chrono::milliseconds(cl.get_int("join-timeout", 1, 86400) * 1000);
-    const double agent_timeout = cl.get_double("agent-timeout");
-    if (!(agent_timeout > 0.0 && agent_timeout <= 86400.0))
-      throw io::UsageError("--agent-timeout must be > 0 and <= 86400 seconds, got " + cl.get("agent-timeout"));
-    options.agent_timeout = std::chrono::milliseconds(static_cast<long long>(agent_timeout * 1000));
-    options.snapshot_every = static_cast<int>(cl.get_int("snapshot-every", 0, 1000000000));
-    options.progress_lines = cl.flag_set("progress");
-    const std::string mode = cl.get("mode");
-    if (mode != "lockstep" && mode != "realtime")
-      throw io::UsageError("--mode must be lockstep or realtime, got '" + mode + "'");
-    realtime_mode = mode == "realtime";
-    options.target_from_topic = cl.flag_set("target-from-topic");
-    if (options.target_from_topic && realtime_mode)
-      throw io::UsageError("--target-from-topic works in --mode lockstep only");
-    const double target_timeout = cl.get_double("target-timeout");
-    if (!(target_timeout > 0.0 && target_timeout <= 86400.0))
-      throw io::UsageError("--target-timeout must be > 0 and <= 86400 seconds, got " + cl.get("target-timeout"));
-    options.target_timeout = std::chrono::milliseconds(static_cast<long long>(target_timeout * 1000));
-    realtime.control_hz = cl.get_double("control-hz");
-    realtime.time_scale = cl.get_double("time-scale");
-    if (!(realtime.time_scale > 0.0 && realtime.time_scale <= 1000.0))
-      throw io::UsageError("--time-scale must be > 0 and <= 1000, got " + cl.get("time-scale"));
-    realtime.late_joins = static_cast<int>(cl.get_int("late-joins", 0, 10000));
-    if (realtime.late_joins > 0 && !realtime_mode)
-      throw io::UsageError("--late-joins works in --mode realtime only: a lock-step run is checked bit for bit "
-                           "against flocktrack sim, which has no joins");
-    if (realtime_mode) {
-      try {
-        world::body_every_steps(realtime.control_hz, scenario->dt);
-      } catch (const std::invalid_argument& e) {
-        throw io::UsageError(e.what());
-      }
-    }
-    const auto range = transport::domain_ports::valid_domain_range();
-    const int domain = static_cast<int>(cl.get_int("domain", range.first, range.last));
-    const int max_participants =
-        static_cast<int>(cl.get_int_optional("max-participants", 2, transport::domain_ports::kMaxParticipants).value_or(scenario->agents + 10));
-    auto config = transport::ParticipantConfig::from_environment(domain, "world", max_participants);
-    // Every agent's control and acknowledgements reach the world in the same
-    // instant: with the default buffer it dropped thousands of datagrams per run.
-    config.receive_buffer_bytes = 4 << 20;
-    if (auto keys = cl.get_optional("secure")) setenv("FLOCKTRACK_DDS_SECURITY", keys->c_str(), 1);
-    participant = transport::create_participant(options.dds, config);
+    run = flocktrack::open_world_run(cl);
   } catch (const std::exception& e) {
     std::cerr << "flocktrack-world: " << e.what() << "\n";
     return 2;
@@ -124,11 +194,9 @@ int main(int argc, char** argv) {
   // The launcher reads our progress lines; if it dies, the run goes on (and
   // ends by the parent-death signal the launcher asked for), never by SIGPIPE.
   std::signal(SIGPIPE, SIG_IGN);
-  const auto& stop = io::install_stop_handler();
+  const auto& stop = flocktrack::io::install_stop_handler();
   try {
-    if (realtime_mode) return world::run_realtime_world(*participant, *scenario, options, realtime, stop);
-    world::WorldNode node(*participant, *scenario, options);
-    return node.run(stop);
+    return flocktrack::run_world(run, stop);
   } catch (const std::exception& e) {
     std::cerr << "flocktrack-world: " << e.what() << "\n";
     return 1;
