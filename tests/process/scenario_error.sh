@@ -14,4 +14,16 @@ grep -q "obstacles\[0\].radius must be > 0, got -3" "$WORK/err.txt" || fail "mes
 set +e; "$BIN/flocktrack" run --scenario "$SRC/scenarios/sine.pbtxt" --dds nosuchdds 2> "$WORK/err2.txt"; rc=$?; set -e
 [ "$rc" = 2 ] || fail "unknown vendor: exit $rc"
 grep -q "nosuchdds" "$WORK/err2.txt" || fail "vendor message: $(cat "$WORK/err2.txt")"
-echo "PASS: bad scenario and unknown vendor exit 2 before any process starts"
+# Launcher options checked before any process starts (--join-timeout 0 was an
+# uncaught exception, exit 134, after the run folder was made; --wave -1 was
+# exit 1 after the world had started).
+set +e; "$BIN/flocktrack" run --scenario "$SRC/scenarios/sine.pbtxt" --agents 3 --join-timeout 0 --out "$WORK/run3" 2> "$WORK/err3.txt"; rc=$?; set -e
+[ "$rc" = 2 ] || fail "--join-timeout 0: exit $rc, expected 2"
+grep -q -- "--join-timeout must be in \[1, 86400\], got 0" "$WORK/err3.txt" || fail "--join-timeout message: $(cat "$WORK/err3.txt")"
+[ ! -e "$WORK/run3" ] || fail "--join-timeout 0: the launcher created the run folder (started processes?)"
+set +e; "$BIN/flocktrack" run --scenario "$SRC/scenarios/sine.pbtxt" --agents 3 --wave -1 --out "$WORK/run4" 2> "$WORK/err4.txt"; rc=$?; set -e
+[ "$rc" = 2 ] || fail "--wave -1: exit $rc, expected 2"
+grep -q -- "--wave must be in \[0, 10000\], got -1" "$WORK/err4.txt" || fail "--wave message: $(cat "$WORK/err4.txt")"
+! grep -qE "logs in|started" "$WORK/err4.txt" || fail "--wave -1: the launcher started the run: $(cat "$WORK/err4.txt")"
+[ ! -e "$WORK/run4" ] || fail "--wave -1: the launcher created the run folder (started processes?)"
+echo "PASS: bad scenario, unknown vendor, --join-timeout 0 and --wave -1 exit 2 before any process starts"
