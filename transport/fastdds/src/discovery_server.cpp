@@ -71,9 +71,18 @@ void reap(pid_t pid, int grace_ms) {
   ::waitpid(pid, &status, 0);
 }
 
+// The server's UDP send and receive buffers. The one server receives and
+// re-sends the discovery data of every client of a run, and the clients
+// start together: 4 MiB rather than the OS default (208 KiB here), like the
+// world's receive buffer (world/src/main.cpp), so such a burst is queued
+// rather than dropped. 4 MiB is net.core.rmem_max here; the kernel caps a
+// larger request.
+constexpr int kServerSocketBufferBytes = 4 << 20;
+
 // UDPv4 only (no SHM), allow-listed to `address`; user traffic on port+1.
 std::string server_xml(const std::string& address, std::uint16_t port) {
   const std::string a = address, p = std::to_string(port), u = std::to_string(port + 1);
+  const std::string buffer = std::to_string(kServerSocketBufferBytes);
   return R"(<?xml version="1.0" encoding="UTF-8"?>
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
@@ -81,8 +90,8 @@ std::string server_xml(const std::string& address, std::uint16_t port) {
       <transport_descriptor>
         <transport_id>flocktrack_udp</transport_id>
         <type>UDPv4</type>
-        <sendBufferSize>4194304</sendBufferSize>
-        <receiveBufferSize>4194304</receiveBufferSize>
+        <sendBufferSize>)" + buffer + R"(</sendBufferSize>
+        <receiveBufferSize>)" + buffer + R"(</receiveBufferSize>
         <interfaceWhiteList><address>)" + a + R"(</address></interfaceWhiteList>
       </transport_descriptor>
     </transport_descriptors>

@@ -80,16 +80,6 @@ Tuning Tuning::from_environment() {
   return t;
 }
 
-std::string Tuning::describe() const {
-  std::ostringstream o;
-  o << "lease=" << lease_s << ",announce=" << announce_s << ",init_count=" << init_count
-    << ",init_period_ms=" << init_period_ms << ",rcvbuf=" << rcvbuf << ",sndbuf=" << sndbuf
-    << ",peer_slack=" << peer_slack << ",hb_ms=" << hb_ms << ",nack_ms=" << nack_ms << ",hbresp_ms=" << hbresp_ms
-    << ",wlp=" << wlp << ",async=" << async << ",noack=" << noack << ",recreate=" << recreate << ",lock_ids=" << lock_ids << ",ds_sync_ms=" << ds_sync_ms
-    << ",shm_kib=" << shm_kib;
-  return o.str();
-}
-
 std::string resolve_ipv4(const std::string& host) {
   addrinfo hints{};
   hints.ai_family = AF_INET;

@@ -1,6 +1,6 @@
 // How a flocktrack Fast DDS participant is configured: the network plan
 // (interfaces, locators, peers, participant index) and the tuning knobs.
-// Kept free of Fast DDS headers so it can be unit-tested and printed.
+// Kept free of Fast DDS headers so it can be unit-tested.
 #pragma once
 
 #include <cstdint>
@@ -39,7 +39,6 @@ struct Tuning {
   std::string id_dir;              // lock file directory, default default_lock_dir()
 
   static Tuning from_environment();  // throws std::invalid_argument on a bad knob
-  std::string describe() const;
 };
 
 struct Endpoint {
