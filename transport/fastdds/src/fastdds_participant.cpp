@@ -302,7 +302,6 @@ class FastReader final : public RawReader, private dds::DataReaderListener {
 
   void set_partitions(const Partitions& partitions) override {
     if (core_->tuning().recreate) {
-      pending_.store(true, std::memory_order_relaxed);
       take_into(stash_);  // what arrived stays for the next take()
       destroy();
       create(partitions);
@@ -318,13 +317,6 @@ class FastReader final : public RawReader, private dds::DataReaderListener {
 
  private:
   std::size_t take_into(std::vector<typename B::Msg>& vec) {
-    // A take on an empty reader still locks it and walks its history: the
-    // nodes take every reader on every wake, and these empty takes were a
-    // seventh of an agent's CPU at 120 agents. So take only after the
-    // listener said a sample came, and now and then anyway (kFullTakeEvery)
-    // in case a notification was ever lost.
-    if (!pending_.exchange(false, std::memory_order_acquire) && ++takes_since_full_ < kFullTakeEvery) return 0;
-    takes_since_full_ = 0;
     std::size_t n = 0;
     dds::SampleInfo info;
     while (reader_->take_next_sample(&buffer_, &info) == ReturnCode_t::RETCODE_OK) {
@@ -359,10 +351,7 @@ class FastReader final : public RawReader, private dds::DataReaderListener {
     subscriber_ = nullptr;
   }
 
-  void on_data_available(dds::DataReader*) override {
-    pending_.store(true, std::memory_order_release);  // before the wake, so the woken take sees it
-    core_->on_data();
-  }
+  void on_data_available(dds::DataReader*) override { core_->on_data(); }
   void on_subscription_matched(dds::DataReader*, const dds::SubscriptionMatchedStatus& info) override {
     matched_.store(info.current_count, std::memory_order_relaxed);
     core_->on_discovery();
@@ -375,9 +364,6 @@ class FastReader final : public RawReader, private dds::DataReaderListener {
   typename B::Dds buffer_;
   std::vector<typename B::Msg> stash_;  // taken before a recreation, not yet handed out
   std::atomic<int> matched_{0};
-  static constexpr int kFullTakeEvery = 32;
-  std::atomic<bool> pending_{true};  // a sample may wait in the reader's history
-  int takes_since_full_ = 0;
 };
 
 template <template <Topic> class E, class Base>
