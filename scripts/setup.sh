@@ -13,6 +13,7 @@ PACKAGES=(
   cyclonedds-dev cyclonedds-tools libcycloneddsidl0
   python3 python3-matplotlib python3-numpy
   iproute2 procps psmisc tcpdump iptables util-linux openssl
+  clang-format clang-tidy universal-ctags  # scripts/lint.sh, scripts/long_functions.sh
 )
 
 if [ "$(id -u)" -ne 0 ]; then SUDO=sudo; else SUDO=; fi
