@@ -49,7 +49,7 @@ void declare_options(io::CommandLine& cl) {
               io::seconds_text(world_defaults.agent_timeout))
       .option("stagger-ms", "MS", "pause between agent starts", "10")
       .option("wave", "K", "start agents K at a time, each wave once the previous one has joined (0: all at once)",
-              "20")
+              "60")
       .option("snapshot-every", "K", "write every agent's state every K steps",
               std::to_string(world_defaults.snapshot_every))
       .option("cells", "SIDE,MARGIN,SLACK[,REGION]",
