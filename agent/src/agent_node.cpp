@@ -308,11 +308,7 @@ class Session {
     assignments_.clear();
     if (assignment_reader_) assignment_reader_->take(assignments_);
     for (const auto& a : assignments_) {
-      if (a.token != token_) continue;
-      if (id_ >= 0 && a.id != id_)
-        return fail("the world dropped this agent at step " + std::to_string(k_) +
-                    " (it was silent past the deadline); exiting");
-      id_ = a.id;
+      if (a.token == token_) id_ = a.id;
     }
 
     if (body_reader_) {

@@ -451,7 +451,6 @@ class WorldSession {
       s.drop_reason[i] = why;
       ++s.dropped;
       changed = true;
-      assignment_writer_->write({slot.token, -1});  // tells a process that comes back that it was dropped
     }
     if (!changed) return false;
     const NeighbourLists& nb = sim_->neighbours();

@@ -16,8 +16,8 @@
 //            re-send Body(k) with revised counts to the agents that were
 //            waiting for a dropped neighbour;
 //   advance  integrate, record, next step.
-// A dropped agent's Assignment is revoked (id -1), so a process that comes
-// back learns it was dropped and exits.
+// A dropped agent that comes back sees RunStatus's step pass its own, learns
+// it was dropped and exits.
 #pragma once
 
 #include <atomic>
