@@ -1,7 +1,10 @@
-// The in-process backend on its own: each DDS semantic it promises
-// (inprocess_participant.hpp), exactly, since delivery is synchronous. Every
-// QoS-dependent test runs over every Topic and expects what topic_qos() says
-// at run time, so a change of topics.hpp changes the expectation, not the test.
+// The in-process backend on its own: what the conformance suite
+// (tests/transport/conformance, run over every backend) does not check, and
+// what only holds exactly here because delivery is synchronous: the bus's
+// inspection and loss model, lifetimes and threads, and the exact outcome of
+// partition moves, matches and wake-ups. Every QoS-dependent test runs over
+// every Topic and expects what topic_qos() says at run time, so a change of
+// topics.hpp changes the expectation, not the test.
 #include "flocktrack/inprocess/inprocess_participant.hpp"
 
 #include <gtest/gtest.h>
@@ -39,13 +42,6 @@ std::vector<T> take(ft::Reader<T>& r) {
 
 std::uint64_t events(const ft::Participant& p) { return p.counters().snapshot().discovery_events; }
 
-// Writes `per_key` samples (seq 1..per_key) for each key 1..keys, key after key.
-template <class T>
-void write_rounds(ft::Writer<T>& w, int keys, int per_key) {
-  for (int seq = 1; seq <= per_key; ++seq)
-    for (int key = 1; key <= keys; ++key) w.write(sample<T>(key, seq));
-}
-
 // What a reader keeps of `arrivals` (in arrival order) under keep-last
 // `depth`: the last `depth` per key when keyed, the last `depth` when not.
 template <class T>
@@ -56,14 +52,6 @@ std::vector<KeySeq> keep_last(const std::vector<KeySeq>& arrivals) {
   for (auto it = arrivals.rbegin(); it != arrivals.rend(); ++it)
     if (later[q.keyed ? it->first : 0]++ < q.depth) kept.insert(kept.begin(), *it);
   return kept;
-}
-
-// The arrivals of write_rounds().
-std::vector<KeySeq> rounds(int keys, int per_key) {
-  std::vector<KeySeq> all;
-  for (int seq = 1; seq <= per_key; ++seq)
-    for (int key = 1; key <= keys; ++key) all.emplace_back(key, seq);
-  return all;
 }
 
 // Runs f.template operator()<T>() for the first topic whose QoS satisfies
@@ -111,21 +99,6 @@ TEST(InProcessParticipant, EveryTopicArrivesWholeAtOtherParticipantsAndItsOwn) {
   });
 }
 
-TEST(InProcessParticipant, SubtopicsAreSeparateTopics) {
-  fi::Bus bus;
-  fi::InProcessParticipant a(bus, "a");
-  auto w = a.create_writer<ft::NeighborState>({}, "r0_0");
-  auto same = a.create_reader<ft::NeighborState>({}, "r0_0");
-  auto other = a.create_reader<ft::NeighborState>({}, "r1_0");
-  auto base = a.create_reader<ft::NeighborState>();
-  EXPECT_EQ(w->matched_readers(), 1);
-  w->write(sample<ft::NeighborState>(1, 1));
-  EXPECT_EQ(take(*same).size(), 1u);
-  EXPECT_TRUE(take(*other).empty());
-  EXPECT_TRUE(take(*base).empty());
-  EXPECT_EQ(bus.writers()[0].dds_topic, "ft_state_r0_0");
-}
-
 TEST(InProcessParticipant, PartitionsMeetWhenTheyIntersectAndEmptyIsTheDefaultPartition) {
   fi::Bus bus;
   fi::InProcessParticipant a(bus, "a"), b(bus, "b");
@@ -154,47 +127,6 @@ TEST(InProcessParticipant, WildcardPartitionsAreRefusedNotMisread) {
   EXPECT_THROW(a.create_reader<ft::RunStatus>({"c*"}), std::invalid_argument);
   auto w = a.create_writer<ft::RunStatus>({"c1"});
   EXPECT_THROW(w->set_partitions({"c?"}), std::invalid_argument);
-}
-
-TEST(InProcessParticipant, KeepsTheLastDepthSamplesPerInstanceForEveryTopic) {
-  fi::Bus bus;
-  fi::InProcessParticipant a(bus, "a"), b(bus, "b");
-  for_each_topic([&]<class T>() {
-    auto w = a.create_writer<T>();
-    auto r = b.create_reader<T>();
-    const int per_key = qos_of<T>().depth + 2;
-    write_rounds(*w, 3, per_key);
-    EXPECT_EQ(key_seqs(take(*r)), keep_last<T>(rounds(3, per_key))) << name_of<T>();
-  });
-}
-
-TEST(InProcessParticipant, ALateReaderGetsTheHistoryOnlyOnTransientLocalTopics) {
-  fi::Bus bus;
-  fi::InProcessParticipant a(bus, "a"), b(bus, "b");
-  for_each_topic([&]<class T>() {
-    auto w = a.create_writer<T>();
-    const int per_key = qos_of<T>().depth + 2;
-    write_rounds(*w, 3, per_key);
-    auto late = b.create_reader<T>();
-    const auto expected = qos_of<T>().transient_local ? keep_last<T>(rounds(3, per_key)) : std::vector<KeySeq>{};
-    EXPECT_EQ(key_seqs(take(*late)), expected) << name_of<T>();
-    w->write(sample<T>(9, 100));  // and then what is written live
-    EXPECT_EQ(key_seqs(take(*late)), (std::vector<KeySeq>{{9, 100}})) << name_of<T>();
-  });
-}
-
-TEST(InProcessParticipant, ADestroyedWriterTakesItsHistoryButNotWhatReadersHold) {
-  fi::Bus bus;
-  fi::InProcessParticipant a(bus, "a"), b(bus, "b");
-  for_each_topic([&]<class T>() {
-    auto w = a.create_writer<T>();
-    auto early = b.create_reader<T>();
-    w->write(sample<T>(1, 1));
-    w.reset();
-    auto late = b.create_reader<T>();
-    EXPECT_TRUE(take(*late).empty()) << name_of<T>();
-    EXPECT_EQ(key_seqs(take(*early)), (std::vector<KeySeq>{{1, 1}})) << name_of<T>();
-  });
 }
 
 // A reader that moves into a writer's partition gets its history (on
