@@ -1,8 +1,11 @@
-// The Fast DDS backend through the neutral interface: every topic type
-// round-trips field by field, partitions filter and can be changed live,
-// transient-local late joiners get the last sample per key while volatile
-// (per-step) topics give them nothing, counters count, and a keyed topic
-// keeps (many) more than Fast DDS's default 10 instances.
+// The Fast DDS backend where it is Fast DDS's own: its configuration (the
+// loopback-only binding, FLOCKTRACK_FASTDDS_TUNING and its recreate=1 mode,
+// the participant index lock files, the discovery server, the domain plan),
+// samples crossing processes serialized (in one process Fast DDS skips
+// serialization), and more keyed instances than Fast DDS's default 10. What
+// every backend must do alike (round trips, partitions, keep-last depth,
+// transient-local, counters, matches, wake-ups) is the conformance suite's
+// (tests/transport/conformance).
 //
 // The tests read topic_qos(): a sample on a best-effort topic is written
 // until the reader has it (bounded), as the nodes repeat what a step lacks.
@@ -21,11 +24,9 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <functional>
-#include <map>
 #include <memory>
 #include <set>
 #include <sys/stat.h>
@@ -39,7 +40,6 @@
 #include "flocktrack/transport/domain_lease.hpp"
 #include "flocktrack/transport/domain_ports.hpp"
 #include "flocktrack/transport/participant.hpp"
-#include "flocktrack/transport/serialized_size.hpp"
 
 namespace ft = flocktrack::transport;
 using namespace std::chrono_literals;
@@ -182,22 +182,6 @@ bool write_until_data(ft::Participant& p, ft::Writer<T>& w, const T& sample) {
   return false;
 }
 
-// What `r` takes while `sample` is written (a best-effort one every 20 ms for
-// 300 ms, so that one lost sample cannot pass for filtering) and 300 ms after.
-template <class T>
-std::vector<T> taken_while_writing(ft::Participant& p, ft::Writer<T>& w, ft::Reader<T>& r, const T& sample) {
-  const int writes = qos_of<T>().reliable ? 1 : 15;
-  for (int i = 0; i < writes; ++i) {
-    w.write(sample);
-    if (writes > 1) std::this_thread::sleep_for(20ms);
-  }
-  std::vector<T> got;
-  p.wait_for_data(300ms);
-  std::this_thread::sleep_for(300ms);
-  r.take(got);
-  return got;
-}
-
 // A keyed sample carrying a number, for the tests that run alike on a
 // reliable transient-local topic (Assignment) and on a best-effort volatile
 // one (NeighborState).
@@ -227,175 +211,6 @@ std::size_t distinct_ids(const std::vector<T>& got) {
   std::set<long long> ids;
   for (const T& s : got) ids.insert(s.id);
   return ids.size();
-}
-
-template <class T>
-void expect_round_trip(int domain, const T& sent, const std::function<void(const T&, const T&)>& compare) {
-  auto a = make(domain, "test-a");
-  auto b = make(domain, "test-b");
-  auto w = a->create_writer<T>();
-  auto r = b->create_reader<T>();
-  ASSERT_TRUE(eventually([&] { return w->matched_readers() == 1 && r->matched_writers() == 1; }))
-      << "no match on " << ft::TopicTraits<T>::name;
-  w->write(sent);
-  const auto got = take_until(*b, *r, 1);
-  ASSERT_EQ(got.size(), 1u) << ft::TopicTraits<T>::name;
-  compare(sent, got[0]);
-}
-
-}  // namespace
-
-TEST(FastddsParticipant, VendorName) {
-  const TestDomain d(0);
-  auto a = make(d, "vendor");
-  EXPECT_EQ(a->vendor(), "fastdds");
-}
-
-TEST(FastddsParticipant, EveryTopicRoundTripsFieldByField) {
-  const TestDomain d(1);
-  {
-    ft::JoinRequest m{0xFEDCBA9876543210ull, -12345, "host-\xc3\xa9-name"};
-    expect_round_trip<ft::JoinRequest>(d, m, [](const auto& s, const auto& g) {
-      EXPECT_EQ(g.token, s.token);
-      EXPECT_EQ(g.pid, s.pid);
-      EXPECT_EQ(g.host, s.host);
-    });
-  }
-  {
-    ft::Assignment m{0x8000000000000001ull, 119};
-    expect_round_trip<ft::Assignment>(d, m, [](const auto& s, const auto& g) {
-      EXPECT_EQ(g.token, s.token);
-      EXPECT_EQ(g.id, s.id);
-    });
-  }
-  {
-    ft::RunConfig m;
-    m.run_id = 42;
-    m.scenario_text = std::string(100000, 'x') + "end";  // far beyond fastddsgen's 255-char string bound
-    m.law = "multi";
-    m.agents = 120;
-    expect_round_trip<ft::RunConfig>(d, m, [](const auto& s, const auto& g) {
-      EXPECT_EQ(g.run_id, s.run_id);
-      EXPECT_EQ(g.scenario_text, s.scenario_text);
-      EXPECT_EQ(g.law, s.law);
-      EXPECT_EQ(g.agents, s.agents);
-    });
-  }
-  {
-    ft::RunStatus m{7, ft::RunPhase::Aborted, 4000000000u, "agent 3 stalled"};
-    expect_round_trip<ft::RunStatus>(d, m, [](const auto& s, const auto& g) {
-      EXPECT_EQ(g.run_id, s.run_id);
-      EXPECT_EQ(g.phase, s.phase);
-      EXPECT_EQ(g.step, s.step);
-      EXPECT_EQ(g.reason, s.reason);
-    });
-  }
-  {
-    ft::Body m;
-    m.id = 17;
-    m.step = 123456;
-    m.t = 1.0 / 3.0;
-    m.q = {1.5, -2.25, 1e-300};
-    m.p = {-0.0, 3.141592653589793, -1e300};
-    m.target_q = {10, 20, 30};
-    m.target_p = {0.1, 0.2, 0.3};
-    m.expected_neighbours = 9;
-    m.alive = 118;
-    expect_round_trip<ft::Body>(d, m, [](const auto& s, const auto& g) {
-      EXPECT_EQ(g.id, s.id);
-      EXPECT_EQ(g.step, s.step);
-      EXPECT_EQ(g.t, s.t);
-      EXPECT_EQ(g.q, s.q);
-      EXPECT_EQ(g.p, s.p);
-      EXPECT_TRUE(std::signbit(g.p[0]));
-      EXPECT_EQ(g.target_q, s.target_q);
-      EXPECT_EQ(g.target_p, s.target_p);
-      EXPECT_EQ(g.expected_neighbours, s.expected_neighbours);
-      EXPECT_EQ(g.alive, s.alive);
-    });
-  }
-  {
-    ft::NeighborState m{5, 99, {1, 2, 3}, {4, 5, 6}};
-    expect_round_trip<ft::NeighborState>(d, m, [](const auto& s, const auto& g) {
-      EXPECT_EQ(g.id, s.id);
-      EXPECT_EQ(g.step, s.step);
-      EXPECT_EQ(g.q, s.q);
-      EXPECT_EQ(g.p, s.p);
-    });
-  }
-  {
-    ft::Control m;
-    m.id = 3;
-    m.step = 77;
-    m.u = {-1.25, 2.5, 0.125};
-    m.neighbour_count = 11;
-    m.neighbour_checksum = 0xDEADBEEFCAFEF00Dull;
-    m.load = {1, 2, 3ull << 40, 4, 5ull << 33, 6, 7};
-    expect_round_trip<ft::Control>(d, m, [](const auto& s, const auto& g) {
-      EXPECT_EQ(g.id, s.id);
-      EXPECT_EQ(g.step, s.step);
-      EXPECT_EQ(g.u, s.u);
-      EXPECT_EQ(g.neighbour_count, s.neighbour_count);
-      EXPECT_EQ(g.neighbour_checksum, s.neighbour_checksum);
-      EXPECT_EQ(g.load.state_rx_samples, s.load.state_rx_samples);
-      EXPECT_EQ(g.load.state_rx_in_range, s.load.state_rx_in_range);
-      EXPECT_EQ(g.load.rx_bytes, s.load.rx_bytes);
-      EXPECT_EQ(g.load.tx_samples, s.load.tx_samples);
-      EXPECT_EQ(g.load.tx_bytes, s.load.tx_bytes);
-      EXPECT_EQ(g.load.discovery_events, s.load.discovery_events);
-      EXPECT_EQ(g.load.rejected_samples, s.load.rejected_samples);
-    });
-  }
-}
-
-namespace {
-
-// Partitions filter and change live on a topic of either kind. The reader
-// switched into the writer's partition gets the sample written before the
-// switch if and only if the topic is transient-local.
-template <class T>
-void check_partitions_filter_and_change_live(int d) {
-  SCOPED_TRACE(ft::TopicTraits<T>::name);
-  const ft::TopicQos qos = qos_of<T>();
-  auto a = make(d, "part-a");
-  auto b = make(d, "part-b");
-  auto w = a->create_writer<T>({"c2"});
-  auto r = b->create_reader<T>({"c1"});
-  // Give discovery time to (not) match.
-  std::this_thread::sleep_for(1s);
-  EXPECT_EQ(w->matched_readers(), 0);
-  EXPECT_EQ(r->matched_writers(), 0);
-  EXPECT_TRUE(taken_while_writing(*b, *w, *r, numbered<T>(1, 10)).empty())
-      << "a reader in c1 got a sample written in c2";
-
-  r->set_partitions({"c2"});
-  std::vector<T> got;
-  if (qos.transient_local) {
-    // The sample written before the switch arrives too.
-    got = take_until(*b, *r, 1);
-    ASSERT_EQ(got.size(), 1u);
-    EXPECT_EQ(number_of(got[0]), 10u);
-    EXPECT_EQ(r->matched_writers(), 1);
-  } else {
-    ASSERT_TRUE(eventually([&] { return r->matched_writers() == 1 && w->matched_readers() == 1; }));
-  }
-  got.clear();
-  ASSERT_TRUE(write_until_taken(*b, *w, *r, numbered<T>(1, 11), got, numbered_as<T>(11)));
-  b->wait_for_data(200ms);
-  r->take(got);
-  if (qos.reliable) {
-    EXPECT_EQ(got.size(), 1u);
-  }
-  for (const T& s : got) {  // a volatile topic never hands out 10, written before the match
-    EXPECT_EQ(number_of(s), 11u);
-  }
-
-  // Writer side: move the writer away, the reader stops getting samples.
-  w->set_partitions({"c3"});
-  ASSERT_TRUE(eventually([&] { return r->matched_writers() == 0; }));
-  EXPECT_TRUE(taken_while_writing(*b, *w, *r, numbered<T>(1, 12)).empty());
-  EXPECT_EQ(a->counters().snapshot().partition_changes, 1u);
-  EXPECT_EQ(b->counters().snapshot().partition_changes, 1u);
 }
 
 // recreate=1: what the reader received before its recreation is still
@@ -431,81 +246,12 @@ void check_recreation_keeps_received_samples(int d) {
 
 }  // namespace
 
-// Assignment: reliable, transient-local. NeighborState: best-effort,
-// volatile (topics.hpp); each on its own pair of participants.
-TEST(FastddsParticipant, PartitionsFilterAndChangeLive) {
-  const TestDomain d(2);
-  check_partitions_filter_and_change_live<ft::Assignment>(d);
-  check_partitions_filter_and_change_live<ft::NeighborState>(d);
-}
-
 // recreate=1 (set by the launcher for runs with Cyclone DDS agents): a
 // partition change deletes and recreates the endpoint.
 TEST(FastddsParticipant, PartitionChangeByRecreationKeepsReceivedSamples) {
   const TestDomain d(9);
   check_recreation_keeps_received_samples<ft::Assignment>(d);
   check_recreation_keeps_received_samples<ft::NeighborState>(d);
-}
-
-TEST(FastddsParticipant, TransientLocalLateJoinerGetsLastSamplePerKey) {
-  const TestDomain d(3);
-  auto a = make(d, "tl-a");
-  auto w = a->create_writer<ft::Assignment>();  // depth 1, keyed by token
-  w->write({1, 100});
-  w->write({1, 101});
-  w->write({2, 200});
-  w->write({2, 201});
-  w->write({3, 300});
-  auto cw = a->create_writer<ft::RunConfig>();  // depth 1, unkeyed
-  cw->write({1, "first", "nocom", 3});
-  cw->write({2, "second", "multi", 4});
-
-  auto b = make(d, "tl-b");  // joins after everything was written
-  auto r = b->create_reader<ft::Assignment>();
-  auto cr = b->create_reader<ft::RunConfig>();
-  auto got = take_until(*b, *r, 3);
-  std::this_thread::sleep_for(200ms);
-  r->take(got);
-  std::map<std::uint64_t, std::int32_t> last;
-  for (const auto& s : got) last[s.token] = s.id;
-  EXPECT_EQ(got.size(), 3u);
-  EXPECT_EQ(last, (std::map<std::uint64_t, std::int32_t>{{1, 101}, {2, 201}, {3, 300}}));
-
-  auto cfg = take_until(*b, *cr, 1);
-  std::this_thread::sleep_for(200ms);
-  cr->take(cfg);
-  ASSERT_EQ(cfg.size(), 1u);
-  EXPECT_EQ(cfg[0].run_id, 2u);
-  EXPECT_EQ(cfg[0].scenario_text, "second");
-}
-
-TEST(FastddsParticipant, CountersCountSentAndReceived) {
-  const TestDomain d(4);
-  auto a = make(d, "cnt-a");
-  auto b = make(d, "cnt-b");
-  auto w = a->create_writer<ft::Control>();
-  auto r = b->create_reader<ft::Control>();
-  ASSERT_TRUE(eventually([&] { return w->matched_readers() == 1 && r->matched_writers() == 1; }));
-  const auto before_a = a->counters().snapshot();
-  const auto before_b = b->counters().snapshot();
-  EXPECT_GE(before_a.discovery_events, 1u);
-  EXPECT_GE(before_b.discovery_events, 1u);
-  ft::Control c;
-  c.id = 1;
-  for (std::uint32_t k = 0; k < 3; ++k) {  // depth 4: all three stay in the history
-    c.step = k;
-    w->write(c);
-  }
-  const auto got = take_until(*b, *r, 3);
-  ASSERT_EQ(got.size(), 3u);
-  const auto da = a->counters().snapshot() - before_a;
-  const auto db = b->counters().snapshot() - before_b;
-  EXPECT_EQ(da[ft::Topic::Control].samples_sent, 3u);
-  EXPECT_EQ(da[ft::Topic::Control].bytes_sent, 3 * ft::serialized_size(c));
-  EXPECT_EQ(db[ft::Topic::Control].samples_received, 3u);
-  EXPECT_EQ(db[ft::Topic::Control].bytes_received, 3 * ft::serialized_size(c));
-  EXPECT_EQ(da.total().samples_received, 0u);
-  EXPECT_EQ(db.total().samples_sent, 0u);
 }
 
 TEST(FastddsParticipant, KeyedTopicKeepsFiftyInstances) {
@@ -564,57 +310,6 @@ TEST(FastddsParticipant, KeyedTopicKeepsFiftyInstances) {
   for (const auto& s : got_a) tokens_a.insert(s.token);
   EXPECT_EQ(tokens_j.size(), 50u);
   EXPECT_EQ(tokens_a.size(), 50u);
-}
-
-namespace {
-
-// A reader created after a write gets that write if and only if the topic is
-// transient-local, and what is written after it matched either way.
-template <class T>
-void check_late_reader(ft::Participant& a, ft::Participant& b, const T& sample) {
-  SCOPED_TRACE(ft::TopicTraits<T>::name);
-  auto w = a.create_writer<T>();
-  w->write(sample);
-  auto r = b.create_reader<T>();
-  ASSERT_TRUE(eventually([&] { return r->matched_writers() == 1 && w->matched_readers() == 1; }));
-  std::vector<T> got;
-  if (qos_of<T>().transient_local) {
-    got = take_until(b, *r, 1);
-    EXPECT_EQ(got.size(), 1u) << "transient-local, but the late reader lacks the sample written before it";
-  } else {
-    // Absence cannot be awaited: half a second after the match.
-    std::this_thread::sleep_for(500ms);
-    r->take(got);
-    EXPECT_TRUE(got.empty()) << "volatile, but the late reader got the sample written before it";
-  }
-  got.clear();
-  ASSERT_TRUE(write_until_taken(b, *w, *r, sample, got, [](const T&) { return true; }));
-}
-
-}  // namespace
-
-// The per-step topics (Body, NeighborState, Control) are volatile on Fast DDS
-// as topics.hpp says, and the set-up topics transient-local.
-TEST(FastddsParticipant, LateReadersGetHistoryOnlyOnTransientLocalTopics) {
-  const TestDomain d(13);
-  auto a = make(d, "late-a");
-  auto b = make(d, "late-b");
-  EXPECT_FALSE(qos_of<ft::Body>().transient_local);
-  EXPECT_FALSE(qos_of<ft::NeighborState>().transient_local);
-  EXPECT_FALSE(qos_of<ft::Control>().transient_local);
-  ft::Body body;
-  body.id = 4;
-  body.step = 2;
-  ft::Control control;
-  control.id = 4;
-  control.step = 2;
-  check_late_reader<ft::Body>(*a, *b, body);
-  check_late_reader<ft::NeighborState>(*a, *b, {4, 2, {1, 2, 3}, {0, 0, 0}});
-  check_late_reader<ft::Control>(*a, *b, control);
-  check_late_reader<ft::JoinRequest>(*a, *b, {4, 2, "h"});
-  check_late_reader<ft::Assignment>(*a, *b, {4, 2});
-  check_late_reader<ft::RunConfig>(*a, *b, {4, "s", "nocom", 2});
-  check_late_reader<ft::RunStatus>(*a, *b, {4, ft::RunPhase::Running, 2, ""});
 }
 
 TEST(FastddsParticipant, DefaultConfigBindsOnlyLoopback) {
