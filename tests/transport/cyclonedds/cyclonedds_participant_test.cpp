@@ -1,6 +1,11 @@
-// Cyclone DDS backend against real DDS: several participants of one process
-// (they share the process's Cyclone domain) and a child process (this binary
-// re-executed as an echo peer) for the cross-process wire path.
+// Cyclone DDS backend against real DDS, where it is Cyclone's own: the
+// configuration XML (loopback pinning, ports, container mode), the bound
+// sockets, the domain plan, the wire path to a child process (this binary
+// re-executed as an echo peer), partition changes by recreating the reader
+// (Cyclone 0.10 cannot change them live) and writer, and many instances held
+// at once. What every backend must do alike (round trips, partitions,
+// keep-last depth, transient-local, counters, matches, wake-ups) is the
+// conformance suite's (tests/transport/conformance).
 //
 // The tests read topic_qos(): a sample on a best-effort topic is written
 // until the reader has it (bounded), as the nodes repeat what a step lacks.
@@ -116,18 +121,6 @@ bool write_until_taken(ft::Participant& p, ft::Writer<T>& w, ft::Reader<T>& r, c
   for (int write = 0; write < (repeat ? 50 : 1); ++write) {
     w.write(sample);
     if (wait_until(p, found, repeat ? 100ms : 10000ms)) return true;
-  }
-  return false;
-}
-
-// Writes `sample` until `p` has data, without taking it (best-effort: again
-// every 100 ms, at most 50 times).
-template <class T>
-bool write_until_data(ft::Participant& p, ft::Writer<T>& w, const T& sample) {
-  const bool repeat = !qos_of<T>().reliable;
-  for (int write = 0; write < (repeat ? 50 : 1); ++write) {
-    w.write(sample);
-    if (p.wait_for_data(repeat ? 100ms : 10000ms)) return true;
   }
   return false;
 }
@@ -397,30 +390,6 @@ TEST(CycloneDdsParticipant, EveryTopicRoundTripsThroughAnotherProcess) {
   round_trip(*p, control_samples());
 }
 
-TEST(CycloneDdsParticipant, PartitionsFilter) {
-  const TestDomain d(13);
-  auto a = make(d, "a");
-  auto b = make(d, "b");
-  auto w = a->create_writer<ft::NeighborState>({"c1"});
-  auto r1 = b->create_reader<ft::NeighborState>({"c1"});
-  auto r12 = b->create_reader<ft::NeighborState>({"c0", "c1", "c2"});
-  auto r2 = b->create_reader<ft::NeighborState>({"c2"});
-  auto rdef = b->create_reader<ft::NeighborState>();
-  ASSERT_TRUE(wait_matched(*a, *w, 2));
-  EXPECT_EQ(r2->matched_writers(), 0);
-  EXPECT_EQ(rdef->matched_writers(), 0);
-  w->write({1, 10, {1, 2, 3}, {4, 5, 6}});
-  std::vector<ft::NeighborState> g1, g12, g2, gdef;
-  ASSERT_TRUE(take_at_least(*b, *r1, g1, 1));
-  ASSERT_TRUE(take_at_least(*b, *r12, g12, 1));
-  std::this_thread::sleep_for(200ms);
-  r2->take(g2);
-  rdef->take(gdef);
-  EXPECT_TRUE(g2.empty());
-  EXPECT_TRUE(gdef.empty());
-  EXPECT_EQ(a->counters().snapshot().partition_changes, 0u);
-}
-
 // (token, id) of each Assignment, to compare what a reader got.
 std::multiset<std::pair<std::uint64_t, std::int32_t>> pairs(const std::vector<ft::Assignment>& got) {
   std::multiset<std::pair<std::uint64_t, std::int32_t>> out;
@@ -486,37 +455,6 @@ TEST(CycloneDdsParticipant, ReaderSetPartitionsSwitchesAndKeepsWhatItReceived) {
   EXPECT_EQ(pairs(got), (Pairs{{1, 3}, {2, 3}}));
 }
 
-// On a best-effort, volatile topic (NeighborState: the cell partitions'
-// traffic): what the reader received before a switch is still handed out,
-// and only the new partition is heard.
-TEST(CycloneDdsParticipant, ReaderSetPartitionsKeepsWhatItReceivedOnBestEffort) {
-  const TestDomain d(9);
-  auto a = make(d, "a");
-  auto b = make(d, "b");
-  auto w1 = a->create_writer<ft::NeighborState>({"c1"});
-  auto w2 = a->create_writer<ft::NeighborState>({"c2"});
-  auto r = b->create_reader<ft::NeighborState>({"c1"});
-  ASSERT_TRUE(wait_matched(*b, *r, 1));
-  ASSERT_TRUE(write_until_data(*b, *w1, {1, 1, {1, 0, 0}, {}}));  // received, not taken
-  r->set_partitions({"c2"});
-  ASSERT_TRUE(wait_until(*b, [&] { return r->matched_writers() == 1 && w1->matched_readers() == 0; }));
-  std::vector<ft::NeighborState> got;
-  ASSERT_TRUE(write_until_taken(*b, *w2, *r, {2, 1, {2, 0, 0}, {}}, got,
-                                [](const ft::NeighborState& s) { return s.id == 2; }));
-  for (int i = 0; i < 15; ++i) {  // repeated, so that one lost sample cannot pass for filtering
-    w1->write({1, 2, {}, {}});
-    std::this_thread::sleep_for(20ms);
-  }
-  std::this_thread::sleep_for(300ms);
-  r->take(got);
-  const auto has = [&](int id, unsigned step) {
-    return std::any_of(got.begin(), got.end(), [&](const auto& s) { return s.id == id && s.step == step; });
-  };
-  EXPECT_TRUE(has(1, 1)) << "the sample received before the switch was lost";
-  EXPECT_FALSE(has(1, 2)) << "c1 still heard after the switch to c2";
-  EXPECT_EQ(b->counters().snapshot().partition_changes, 1u);
-}
-
 TEST(CycloneDdsParticipant, WriterSetPartitionsMovesItsSamples) {
   const TestDomain d(15);
   auto a = make(d, "a");
@@ -537,92 +475,6 @@ TEST(CycloneDdsParticipant, WriterSetPartitionsMovesItsSamples) {
   std::this_thread::sleep_for(200ms);
   r1->take(g1);
   EXPECT_EQ(g1.size(), 1u);
-}
-
-// (key, number) of a sample, to compare what a late joiner got.
-using KeyNumbers = std::multiset<std::pair<long long, long long>>;
-std::pair<long long, long long> key_number(const ft::JoinRequest& s) { return {(long long)s.token, s.pid}; }
-std::pair<long long, long long> key_number(const ft::Assignment& s) { return {(long long)s.token, s.id}; }
-std::pair<long long, long long> key_number(const ft::RunConfig& s) { return {0, (long long)s.run_id}; }
-std::pair<long long, long long> key_number(const ft::Body& s) { return {s.id, s.step}; }
-std::pair<long long, long long> key_number(const ft::NeighborState& s) { return {s.id, s.step}; }
-std::pair<long long, long long> key_number(const ft::Control& s) { return {s.id, s.step}; }
-
-// What a late joiner must get of samples written for `keys` at numbers
-// 1..last: the last `depth` per key on a transient-local topic, nothing on a
-// volatile one.
-template <class T>
-KeyNumbers late_history(const std::vector<long long>& keys, long long last) {
-  const ft::TopicQos q = qos_of<T>();
-  KeyNumbers want;
-  if (!q.transient_local) return want;
-  for (long long k : keys)
-    for (long long n = std::max(1LL, last - q.depth + 1); n <= last; ++n) want.insert({k, n});
-  return want;
-}
-
-// What `r` got once matched, `count` samples were in and half a second
-// passed (absence cannot be awaited).
-template <class T>
-KeyNumbers late_taken(ft::Participant& p, ft::Reader<T>& r, std::size_t count) {
-  std::vector<T> got;
-  EXPECT_TRUE(wait_matched(p, r, 1)) << ft::topic_name(ft::TopicTraits<T>::id);
-  take_at_least(p, r, got, count);  // too few shows in the caller's comparison
-  std::this_thread::sleep_for(500ms);
-  r.take(got);
-  KeyNumbers out;
-  for (const T& s : got) out.insert(key_number(s));
-  return out;
-}
-
-// A late joiner gets the last `depth` samples per key of the transient-local
-// topics, and nothing of the volatile ones: the per-step topics (Body,
-// NeighborState, Control) are volatile on Cyclone as topics.hpp says.
-TEST(CycloneDdsParticipant, TransientLocalLateJoinerGetsLastSamplesPerKey) {
-  EXPECT_FALSE(qos_of<ft::Body>().transient_local);
-  EXPECT_FALSE(qos_of<ft::NeighborState>().transient_local);
-  EXPECT_FALSE(qos_of<ft::Control>().transient_local);
-  const TestDomain d(16);
-  auto a = make(d, "a");
-  auto wj = a->create_writer<ft::JoinRequest>();
-  auto wa = a->create_writer<ft::Assignment>();
-  auto wc = a->create_writer<ft::RunConfig>();  // unkeyed
-  auto wb = a->create_writer<ft::Body>();
-  auto ws = a->create_writer<ft::NeighborState>();
-  auto wu = a->create_writer<ft::Control>();
-  std::vector<long long> ids, tokens;
-  for (int id = 0; id < 5; ++id) ids.push_back(id), tokens.push_back(100 + id);
-  for (unsigned step = 1; step <= 3; ++step) {
-    for (int id = 0; id < 5; ++id) {
-      wj->write({static_cast<std::uint64_t>(100 + id), static_cast<std::int32_t>(step), "h"});
-      wa->write({static_cast<std::uint64_t>(100 + id), static_cast<std::int32_t>(step)});
-      wb->write({id, step, 0.1 * step, {double(id), double(step), 0}, {}, {}, {}, 0, 5});
-      ws->write({id, step, {double(id), double(step), 0}, {}});
-      wu->write({id, step, {}, 0, 0, {}});
-    }
-    wc->write({step, "s", "nocom", static_cast<std::int32_t>(step)});
-  }
-  auto b = make(d, "b");  // late joiner
-  auto rj = b->create_reader<ft::JoinRequest>();
-  auto ra = b->create_reader<ft::Assignment>();
-  auto rc = b->create_reader<ft::RunConfig>();
-  auto rb = b->create_reader<ft::Body>();
-  auto rs = b->create_reader<ft::NeighborState>();
-  auto ru = b->create_reader<ft::Control>();
-  const KeyNumbers want_j = late_history<ft::JoinRequest>(tokens, 3);
-  const KeyNumbers want_a = late_history<ft::Assignment>(tokens, 3);
-  const KeyNumbers want_c = late_history<ft::RunConfig>({0}, 3);
-  EXPECT_EQ(want_j.size(), 5u * qos_of<ft::JoinRequest>().depth);
-  EXPECT_FALSE(want_c.empty());
-  EXPECT_EQ(late_taken(*b, *rj, want_j.size()), want_j);
-  EXPECT_EQ(late_taken(*b, *ra, want_a.size()), want_a);
-  EXPECT_EQ(late_taken(*b, *rc, want_c.size()), want_c);
-  EXPECT_EQ(late_taken(*b, *rb, 0), late_history<ft::Body>(ids, 3));
-  EXPECT_EQ(late_taken(*b, *rs, 0), late_history<ft::NeighborState>(ids, 3));
-  EXPECT_EQ(late_taken(*b, *ru, 0), late_history<ft::Control>(ids, 3));
-  // ... and the volatile readers do get what is written after they matched.
-  std::vector<ft::NeighborState> gs;
-  EXPECT_TRUE(write_until_taken(*b, *ws, *rs, {1, 4, {}, {}}, gs, [](const auto& s) { return s.step == 4u; }));
 }
 
 TEST(CycloneDdsParticipant, FiftyKeysKept) {
@@ -677,41 +529,6 @@ TEST(CycloneDdsParticipant, FiftyKeysKept) {
   }
   EXPECT_EQ(most_s, 50u);
   EXPECT_EQ(most_c, 50u);
-}
-
-TEST(CycloneDdsParticipant, CountersCountSamplesBytesAndDiscovery) {
-  const TestDomain d(18);
-  auto a = make(d, "a");
-  auto b = make(d, "b");
-  EXPECT_EQ(a->vendor(), "cyclonedds");
-  auto w = a->create_writer<ft::JoinRequest>();
-  auto r = b->create_reader<ft::JoinRequest>();
-  ASSERT_TRUE(wait_matched(*a, *w, 1));
-  ASSERT_TRUE(wait_matched(*b, *r, 1));
-  ASSERT_TRUE(wait_until(*a, [&] { return a->counters().snapshot().discovery_events >= 1; }));
-  ASSERT_TRUE(wait_until(*b, [&] { return b->counters().snapshot().discovery_events >= 1; }));
-  const auto before_a = a->counters().snapshot();
-  const auto before_b = b->counters().snapshot();
-  EXPECT_EQ(before_a.discovery_events, 1u);
-  EXPECT_EQ(before_b.discovery_events, 1u);
-  std::uint64_t bytes = 0;
-  for (const auto& s : join_samples()) {
-    w->write(s);
-    bytes += ft::serialized_size(s);
-  }
-  std::vector<ft::JoinRequest> got;
-  ASSERT_TRUE(take_at_least(*b, *r, got, 3));
-  const auto da = a->counters().snapshot() - before_a;
-  const auto db = b->counters().snapshot() - before_b;
-  EXPECT_EQ(da[ft::Topic::Join].samples_sent, 3u);
-  EXPECT_EQ(da[ft::Topic::Join].bytes_sent, bytes);
-  EXPECT_EQ(db[ft::Topic::Join].samples_received, 3u);
-  EXPECT_EQ(db[ft::Topic::Join].bytes_received, bytes);
-  EXPECT_EQ(da.total().samples_received, 0u);
-  // Unmatch counts as a discovery event too.
-  r.reset();
-  ASSERT_TRUE(wait_until(*a, [&] { return a->counters().snapshot().discovery_events >= 2; }));
-  EXPECT_EQ(w->matched_readers(), 0);
 }
 
 TEST(CycloneDdsParticipant, WaitForDataTimesOutWithoutData) {
