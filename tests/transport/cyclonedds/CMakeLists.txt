@@ -1,4 +1,5 @@
-# Cyclone DDS backend against real DDS (several participants, a child process).
+# Cyclone DDS backend against real DDS where it is Cyclone's own (configuration,
+# a child process). The shared semantics: transport_conformance_test.
 # Each test case uses its own domain id (9..20) so that they run in parallel.
 add_executable(cyclonedds_participant_test cyclonedds_participant_test.cpp)
 target_link_libraries(cyclonedds_participant_test PRIVATE flocktrack::cyclonedds GTest::gtest flocktrack::options)

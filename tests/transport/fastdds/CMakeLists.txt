@@ -1,4 +1,5 @@
-# Fast DDS backend against real DDS (two participants in one process, loopback only).
+# Fast DDS backend against real DDS where it is Fast DDS's own (configuration,
+# child processes; loopback only). The shared semantics: transport_conformance_test.
 add_executable(fastdds_participant_test fastdds_participant_test.cpp)
 target_link_libraries(fastdds_participant_test PRIVATE flocktrack::fastdds flocktrack::transport GTest::gtest
                       flocktrack::options)
