@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "flocktrack/common/initial_state.hpp"
+#include "flocktrack/common/run_model.hpp"
 #include "flocktrack/io/scenario.hpp"
 #include "flocktrack/world/simulation.hpp"
 
@@ -59,7 +60,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    const io::Scenario s = io::load_scenario_file(scenario_file);
+    const RunModel s = io::load_scenario_file(scenario_file);
     world::Simulation sim(s, Law::Consensus,
                           random_initial_state(s.agents, s.dimensions, s.seed, s.box_lo, s.box_hi));
     std::printf("t,com_err,est_q_mean,est_q_max,est_p_mean,est_p_max\n");

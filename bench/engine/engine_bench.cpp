@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "flocktrack/common/initial_state.hpp"
+#include "flocktrack/common/run_model.hpp"
 #include "flocktrack/io/scenario.hpp"
 #include "flocktrack/world/simulation.hpp"
 
@@ -29,7 +30,7 @@ struct Timing {
   long long agent_steps = 0;
 };
 
-Timing run_once(const io::Scenario& s, Law law) {
+Timing run_once(const RunModel& s, Law law) {
   const std::vector<AgentState> initial = random_initial_state(s.agents, s.dimensions, s.seed, s.box_lo, s.box_hi);
   const auto start = std::chrono::steady_clock::now();
   world::Simulation sim(s, law, initial);
@@ -45,7 +46,7 @@ Timing run_once(const io::Scenario& s, Law law) {
   return t;
 }
 
-Timing best_of(const io::Scenario& s, Law law, int repeat) {
+Timing best_of(const RunModel& s, Law law, int repeat) {
   Timing best;
   for (int r = 0; r < repeat; ++r) {
     const Timing t = run_once(s, law);
@@ -79,14 +80,14 @@ int main(int argc, char** argv) {
     }
   }
 
-  io::Scenario small;
+  RunModel small;
   try {
     small = io::load_scenario_file(scenario_file);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench_engine: %s\n", e.what());
     return 2;
   }
-  io::Scenario large = small;
+  RunModel large = small;
   large.agents = 10000;
   large.box_lo = 0;
   large.box_hi = 820;

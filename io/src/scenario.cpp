@@ -174,7 +174,7 @@ std::shared_ptr<const target::Motion> build_target(const proto::Scenario& s, int
 
 }  // namespace
 
-Scenario parse_scenario(const std::string& text, const std::filesystem::path& base_dir,
+RunModel parse_scenario(const std::string& text, const std::filesystem::path& base_dir,
                         TargetLoading target_loading) {
   proto::Scenario s;
   google::protobuf::TextFormat::Parser parser;
@@ -182,7 +182,7 @@ Scenario parse_scenario(const std::string& text, const std::filesystem::path& ba
   parser.RecordErrorsTo(&errors);
   if (!parser.ParseFromString(text, &s)) fail("parse error: " + errors.errors);
 
-  Scenario out;
+  RunModel out;
   out.text = text;
   if (!s.has_name() || s.name().empty()) fail("name is required");
   check_name(s.name());
@@ -299,14 +299,14 @@ void check_run_size(std::int64_t agents, std::int64_t steps) {
               num(static_cast<double>(agents) * static_cast<double>(steps)));
 }
 
-double initial_neighbours_per_agent(const Scenario& s) {
+double initial_neighbours_per_agent(const RunModel& s) {
   const double side = s.box_hi - s.box_lo, r = s.params.r;
   const double ball = s.dimensions == 3 ? 4.0 / 3.0 * std::numbers::pi * r * r * r : std::numbers::pi * r * r;
   const double box = s.dimensions == 3 ? side * side * side : side * side;
   return (s.agents - 1) * std::min(1.0, ball / box);
 }
 
-void check_initial_density(const Scenario& s) {
+void check_initial_density(const RunModel& s) {
   const double k = initial_neighbours_per_agent(s);
   require(k <= kMaxInitialNeighbours,
           "agents=" + std::to_string(s.agents) + " in initial_box [" + num(s.box_lo) + ", " + num(s.box_hi) + "]^" +
@@ -315,7 +315,7 @@ void check_initial_density(const Scenario& s) {
               "; the reference scenarios have 3.7): widen initial_box or lower agents");
 }
 
-Scenario load_scenario_file(const std::filesystem::path& path) {
+RunModel load_scenario_file(const std::filesystem::path& path) {
   std::string text;
   try {
     text = read_file_capped(path, kMaxScenarioBytes, "scenario file");

@@ -13,6 +13,7 @@ add_executable(common_unit_tests
   theorem1_3d_test.cpp
   age_histogram_test.cpp
   repulsion_test.cpp
+  run_model_test.cpp
 )
 target_link_libraries(common_unit_tests PRIVATE flocktrack::common GTest::gtest_main flocktrack::options)
 gtest_discover_tests(common_unit_tests PROPERTIES LABELS "unit" DISCOVERY_TIMEOUT 60)

@@ -11,6 +11,7 @@
 #include "flocktrack/common/control_law.hpp"
 #include "flocktrack/common/flocking.hpp"
 #include "flocktrack/common/neighbour_grid.hpp"
+#include "flocktrack/common/run_model.hpp"
 #include "flocktrack/io/record_file.hpp"
 #include "flocktrack/io/state_csv.hpp"
 #include "flocktrack/world/control_check.hpp"
@@ -99,8 +100,8 @@ class ByteSource {
 
 bool finite(const Vec& v) { return v.allFinite(); }
 
-const io::Scenario& sine() {
-  static const io::Scenario s = io::load_scenario_file(FLOCKTRACK_SOURCE_DIR "/scenarios/sine.pbtxt");
+const RunModel& sine() {
+  static const RunModel s = io::load_scenario_file(FLOCKTRACK_SOURCE_DIR "/scenarios/sine.pbtxt");
   return s;
 }
 
@@ -119,7 +120,7 @@ void expect_clear_error(const std::string& what, const std::string& kind) {
 
 Outcome scenario_text(const std::string& text, const std::filesystem::path& dir) {
   try {
-    const io::Scenario s = io::parse_scenario(text, dir);
+    const RunModel s = io::parse_scenario(text, dir);
     require(s.agents >= 1 && s.agents <= io::kMaxAgents, "accepted agents " + std::to_string(s.agents));
     require(s.steps >= 1 && s.steps <= io::kMaxSteps, "accepted steps " + std::to_string(s.steps));
     require(std::isfinite(s.dt) && s.dt > 0, "accepted dt " + std::to_string(s.dt));
@@ -137,7 +138,7 @@ Outcome scenario_text(const std::string& text, const std::filesystem::path& dir)
 Outcome scenario_from_the_wire(const std::string& text) {
   try {
     // As agent_node.cpp reads RunConfig::scenario_text: no file may be opened.
-    const io::Scenario s = io::parse_scenario(text, ".", io::TargetLoading::Skip);
+    const RunModel s = io::parse_scenario(text, ".", io::TargetLoading::Skip);
     require(s.target == nullptr, "a scenario from the wire loaded its target");
     require(s.agents >= 1 && s.agents <= io::kMaxAgents, "accepted agents " + std::to_string(s.agents));
     return Outcome::Accepted;
@@ -149,7 +150,7 @@ Outcome scenario_from_the_wire(const std::string& text) {
   }
 }
 
-Outcome initial_csv(const std::string& text, const std::filesystem::path& dir, const io::Scenario& scenario,
+Outcome initial_csv(const std::string& text, const std::filesystem::path& dir, const RunModel& scenario,
                     int dimensions) {
   const auto path = dir / "initial.csv";
   write_bytes(path, text);
@@ -259,7 +260,7 @@ Outcome inbox_script(std::span<const std::uint8_t> bytes) {
 
   // What the inbox keeps reaches the control laws: u must stay finite
   // whatever plausible values the neighbours claim.
-  const io::Scenario& scenario = sine();
+  const RunModel& scenario = sine();
   const AgentState me{self, Vec(0, 0, 0), Vec(0.5, 0, 0)};
   std::vector<AgentState> all, in_range;
   for (const auto& [id, s] : inbox.current()) {

@@ -11,6 +11,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "flocktrack/common/run_model.hpp"
 #include "flocktrack/io/scenario.hpp"
 
 namespace flocktrack::fuzz {
@@ -34,7 +35,7 @@ Outcome scenario_from_the_wire(const std::string& text);
 
 // `--initial` CSV (2-D; 3-D with dimensions 3) written to dir, then 3 engine
 // steps of `scenario` from it.
-Outcome initial_csv(const std::string& text, const std::filesystem::path& dir, const io::Scenario& scenario,
+Outcome initial_csv(const std::string& text, const std::filesystem::path& dir, const RunModel& scenario,
                     int dimensions);
 
 // record.pb bytes written to dir and checked (io::check_record).

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "flocktrack/common/initial_state.hpp"
+#include "flocktrack/common/run_model.hpp"
 #include "flocktrack/io/run_recorder.hpp"
 #include "flocktrack/world/control_check.hpp"
 #include "flocktrack/world/simulation.hpp"
@@ -93,7 +94,7 @@ TEST(FuzzReaders, ScenarioFromTheWire) {
 
 TEST(FuzzReaders, InitialStateCsvAndTheEngine) {
   const auto dir = scratch_dir();
-  const io::Scenario tiny = io::load_scenario_file(source_dir() / "tests/data/tiny.pbtxt");
+  const RunModel tiny = io::load_scenario_file(source_dir() / "tests/data/tiny.pbtxt");
   const std::vector<std::string> corpus = {
       "id,qx,qy,px,py\n0,-1e308,0,0,0\n1,1e308,0,0,0\n",  // the neighbour grid's endless loop
       "id,qx,qy,px,py\n0,400000000,10,0,0\n",             // runs away at step 2
@@ -111,7 +112,7 @@ TEST(FuzzReaders, InitialStateCsvAndTheEngine) {
 
 TEST(FuzzReaders, InitialStateCsv3d) {
   const auto dir = scratch_dir();
-  const io::Scenario tiny = io::load_scenario_file(source_dir() / "tests/data/tiny.pbtxt");  // 2-D: read only
+  const RunModel tiny = io::load_scenario_file(source_dir() / "tests/data/tiny.pbtxt");  // 2-D: read only
   const std::vector<std::string> corpus = {"id,qx,qy,qz,px,py,pz\n0,1,2,3,0,0,0\n1,5,5,5,0,1e-320,0\n",
                                            "id,qx,qy,qz,px,py,pz\n1,0,0,0,0,0,0\n0,1e308,-1e308,0,0,0,0\n"};
   const Tally t = fuzz_corpus(corpus, 3, [&](const std::string& s) { return initial_csv(s, dir, tiny, 3); });
@@ -122,7 +123,7 @@ TEST(FuzzReaders, InitialStateCsv3d) {
 
 // A real record.pb: the tiny scenario for a few steps, a drop, the end frame.
 std::string real_record(const std::filesystem::path& dir, bool finished) {
-  const io::Scenario tiny = io::load_scenario_file(source_dir() / "tests/data/tiny.pbtxt");
+  const RunModel tiny = io::load_scenario_file(source_dir() / "tests/data/tiny.pbtxt");
   world::Simulation sim(tiny, Law::MultiCom,
                          random_initial_state(tiny.agents, tiny.dimensions, tiny.seed, tiny.box_lo, tiny.box_hi));
   {
@@ -185,7 +186,7 @@ TEST(FuzzMessages, ControlCheck) {
 // computes truth − count: INT32_MIN overflows (undefined behaviour), −10^6
 // adds a million misses: check_control rejects it.
 TEST(FuzzMessages, ImpossibleNeighbourCountIsRejected) {
-  const io::Scenario tiny = io::load_scenario_file(source_dir() / "tests/data/tiny.pbtxt");
+  const RunModel tiny = io::load_scenario_file(source_dir() / "tests/data/tiny.pbtxt");
   world::Simulation sim(tiny, Law::MultiCom,
                         random_initial_state(tiny.agents, tiny.dimensions, tiny.seed, tiny.box_lo, tiny.box_hi));
   const world::StepTruth truth = world::step_truth(sim.model(), sim.agents(), sim.neighbours(), sim.target_now());

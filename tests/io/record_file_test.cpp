@@ -9,6 +9,7 @@
 
 #include <sstream>
 
+#include "flocktrack/common/run_model.hpp"
 #include "flocktrack/io/run_recorder.hpp"
 #include "record.pb.h"
 #include "record_reader.hpp"
@@ -26,8 +27,8 @@ std::size_t line_count(const std::string& text) {
   return n;
 }
 
-Scenario small_scenario(int agents, int steps) {
-  Scenario s = parse_scenario(read_text(scenario_path("sine")), source_dir());
+RunModel small_scenario(int agents, int steps) {
+  RunModel s = parse_scenario(read_text(scenario_path("sine")), source_dir());
   s.agents = agents;
   s.steps = steps;
   return s;
@@ -43,7 +44,7 @@ TEST(RunRecorderCrash, EveryFileIsWholeAfterEachStep) {
   // What a SIGKILL after step k leaves: the files as they are on disk while
   // the recorder is still open. 300 steps, past the old 256-step flush.
   const auto dir = scratch_dir();
-  const Scenario s = small_scenario(200, 300);  // 200 agents: a snapshot is ~13 KiB, past stdio's buffer
+  const RunModel s = small_scenario(200, 300);  // 200 agents: a snapshot is ~13 KiB, past stdio's buffer
   RecorderOptions options;
   options.snapshot_every = 7;
   RunRecorder rec(dir, s, Law::MultiCom, options);
@@ -75,7 +76,7 @@ TEST(RunRecorderCrash, EveryFileIsWholeAfterEachStep) {
 
 // A whole record of `steps` steps, one agent dropped at step 2.
 std::string whole_record(const std::filesystem::path& dir, int steps) {
-  const Scenario s = small_scenario(3, steps);
+  const RunModel s = small_scenario(3, steps);
   {
     RunRecorder rec(dir, s, Law::SingleCom, {});
     auto agents = flock(3);

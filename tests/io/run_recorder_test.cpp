@@ -8,6 +8,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "flocktrack/common/run_model.hpp"
 #include "flocktrack/io/state_csv.hpp"
 #include "record_reader.hpp"
 #include "test_files.hpp"
@@ -27,7 +28,7 @@ std::vector<std::string> lines_of(const std::string& text) {
 // 10 steps of 3 agents; err at step k is k (so the last 30% = steps 8, 9, 10:
 // mean 9, max 10), min pair distance 20 − k.
 struct SyntheticRun {
-  Scenario scenario;
+  RunModel scenario;
   std::vector<AgentState> agents;
   std::filesystem::path dir;
   JsonObject summary;
@@ -154,7 +155,7 @@ TEST(RunRecorder, TruncatedRecordReadableUpToLastWholeFrame) {
 TEST(RunRecorder, UnwritableFolder) {
   const auto dir = scratch_dir();
   write_text(dir / "file", "x");
-  const Scenario s = parse_scenario(read_text(scenario_path("sine")), source_dir());
+  const RunModel s = parse_scenario(read_text(scenario_path("sine")), source_dir());
   EXPECT_THROW(RunRecorder(dir / "file" / "sub", s, Law::MultiCom, {}), std::runtime_error);
 }
 

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "flocktrack/common/run_model.hpp"
 #include "flocktrack/io/scenario.hpp"
 #include "test_files.hpp"
 
@@ -50,7 +51,7 @@ TEST(ScenarioName, NamesThatEscapeHideOrAreNotAsciiAreRejected) {
 
 TEST(ScenarioSize, EveryScenarioFileIsWithinTheBounds) {
   for (const char* name : {"sine", "circle", "sine_free", "circle_free"}) {
-    const Scenario s = load_scenario_file(scenario_path(name));
+    const RunModel s = load_scenario_file(scenario_path(name));
     EXPECT_LT(initial_neighbours_per_agent(s), kMaxInitialNeighbours / 10) << name;
     EXPECT_NEAR(initial_neighbours_per_agent(s), 3.7, 0.05) << name;  // as the message says
   }
@@ -68,7 +69,7 @@ TEST(ScenarioSize, AMillionAgentsInA90mBoxIsRejected) {
   const std::string wide = replaced(replaced(sine_text(), "agents: 120", "agents: 100000"), "lo: 0 hi: 90", "lo: 0 hi: 2600");
   EXPECT_EQ(parse_scenario(wide, source_dir()).agents, 100000);
   // 3-D: a ball of r in a cube (the scenario parsed as 2-D, then changed)
-  Scenario three = parse_scenario(sine_text(), source_dir());
+  RunModel three = parse_scenario(sine_text(), source_dir());
   three.dimensions = 3;
   three.agents = 50000;
   try {

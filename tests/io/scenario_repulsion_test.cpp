@@ -16,6 +16,7 @@
 #include "flocktrack/common/initial_state.hpp"
 #include "flocktrack/common/neighbour_grid.hpp"
 #include "flocktrack/common/repulsion.hpp"
+#include "flocktrack/common/run_model.hpp"
 #include "flocktrack/io/scenario.hpp"
 #include "test_files.hpp"
 
@@ -41,15 +42,15 @@ std::string with_repulsion(const std::string& block) {
 }
 
 TEST(ScenarioRepulsion, Parses) {
-  const Scenario s = load_scenario_file(scenario_path("sine_repulsion"));
+  const RunModel s = load_scenario_file(scenario_path("sine_repulsion"));
   EXPECT_TRUE(s.params.repulsion.enabled());
   EXPECT_EQ(s.params.repulsion.distance, 3.0);
   EXPECT_EQ(s.params.repulsion.gain, 3000.0);
-  const Scenario c = load_scenario_file(scenario_path("circle_repulsion"));
+  const RunModel c = load_scenario_file(scenario_path("circle_repulsion"));
   EXPECT_EQ(c.params.repulsion.distance, 3.0);
   EXPECT_EQ(c.params.repulsion.gain, 3000.0);
   // the rest is the paper's scenario, value for value
-  const Scenario paper = load_scenario_file(scenario_path("sine"));
+  const RunModel paper = load_scenario_file(scenario_path("sine"));
   EXPECT_EQ(s.params.d_alpha, paper.params.d_alpha);
   EXPECT_EQ(s.gains.c1_beta, paper.gains.c1_beta);
   EXPECT_EQ(s.steps, paper.steps);
@@ -61,7 +62,7 @@ TEST(ScenarioRepulsion, OffInEveryOtherScenarioFile) {
     if (entry.path().extension() != ".pbtxt") continue;
     const std::string stem = entry.path().stem().string();
     const bool opted_in = stem.size() > 10 && stem.ends_with("_repulsion");
-    const Scenario s = load_scenario_file(entry.path());
+    const RunModel s = load_scenario_file(entry.path());
     EXPECT_EQ(s.params.repulsion.enabled(), opted_in) << entry.path();
     if (!opted_in) {
       EXPECT_EQ(s.params.repulsion.distance, 0.0) << entry.path();
@@ -91,7 +92,7 @@ TEST(ScenarioRepulsion, BadValuesNameTheField) {
              "repulsion.gain must be a finite number, got inf");
   EXPECT_HAS(error_of(with_repulsion("repulsion { distance: 3 gain: 1000 range: 2 }")), "parse error");
   // the largest allowed distance is d itself
-  const Scenario at_d = parse_scenario(with_repulsion("repulsion { distance: 7.5 gain: 1 }"), source_dir());
+  const RunModel at_d = parse_scenario(with_repulsion("repulsion { distance: 7.5 gain: 1 }"), source_dir());
   EXPECT_EQ(at_d.params.repulsion.distance, 7.5);
 }
 
@@ -105,7 +106,7 @@ struct RunResult {
 
 // The engine's loop (world::Simulation::step, which io may not link):
 // neighbours, compute_controls, semi-implicit Euler, over the whole run.
-RunResult run(const Scenario& s, Law law) {
+RunResult run(const RunModel& s, Law law) {
   std::vector<AgentState> agents = random_initial_state(s.agents, s.dimensions, s.seed, s.box_lo, s.box_hi);
   const FlockModel model = s.model(law);
   NeighbourGrid grid;
@@ -146,7 +147,7 @@ RunResult run(const Scenario& s, Law law) {
 constexpr double kStatedSeparation = 1.5;
 
 void expect_pairs_apart(const std::string& name) {
-  const Scenario s = load_scenario_file(scenario_path(name + "_repulsion"));
+  const RunModel s = load_scenario_file(scenario_path(name + "_repulsion"));
   const RunResult on = run(s, Law::MultiCom);
   const RunResult off = run(load_scenario_file(scenario_path(name)), Law::MultiCom);
   EXPECT_GT(on.min_pair_dist_after_1s, kStatedSeparation) << name;

@@ -6,6 +6,7 @@
 
 #include <cmath>
 
+#include "flocktrack/common/run_model.hpp"
 #include "test_files.hpp"
 
 namespace flocktrack::io {
@@ -27,7 +28,7 @@ std::string error_of(const std::string& text) {
 }
 
 TEST(Scenario, ReferenceSineLoads) {
-  const Scenario s = load_scenario_file(scenario_path("sine"));
+  const RunModel s = load_scenario_file(scenario_path("sine"));
   EXPECT_EQ(s.name, "sine");
   EXPECT_EQ(s.dimensions, 2);
   EXPECT_EQ(s.agents, 120);
@@ -61,14 +62,14 @@ TEST(Scenario, ReferenceSineLoads) {
 }
 
 TEST(Scenario, OtherReferenceFilesLoad) {
-  const Scenario c = load_scenario_file(scenario_path("circle"));
+  const RunModel c = load_scenario_file(scenario_path("circle"));
   EXPECT_EQ(c.steps, 2500);  // 5 / 0.002
   EXPECT_NEAR(c.target->position(0.0).x(), 150.0, 1e-12);
   EXPECT_EQ(*c.gap_time, 3.5);
-  const Scenario sf = load_scenario_file(scenario_path("sine_free"));
+  const RunModel sf = load_scenario_file(scenario_path("sine_free"));
   EXPECT_TRUE(sf.obstacles.empty());
   EXPECT_FALSE(sf.gap_time.has_value());
-  const Scenario cf = load_scenario_file(scenario_path("circle_free"));
+  const RunModel cf = load_scenario_file(scenario_path("circle_free"));
   EXPECT_TRUE(cf.obstacles.empty());
   EXPECT_EQ(cf.steps, 2500);
 }
@@ -79,11 +80,11 @@ TEST(Scenario, OtherReferenceFilesLoad) {
 // 3-D writes these values out, so this pins them.
 TEST(Scenario, ThreeDReferenceFilesLoad) {
   for (const char* base : {"sine", "circle"}) {
-    const Scenario flat = load_scenario_file(scenario_path(base));
+    const RunModel flat = load_scenario_file(scenario_path(base));
     for (const std::string suffix : {"3d", "3d_free"}) {
       const std::string name = base + suffix;
       SCOPED_TRACE(name);
-      const Scenario s = load_scenario_file(scenario_path(name));
+      const RunModel s = load_scenario_file(scenario_path(name));
       EXPECT_EQ(s.name, name);
       EXPECT_EQ(s.dimensions, 3);
       EXPECT_EQ(s.agents, 120);
@@ -128,7 +129,7 @@ TEST(Scenario, ThreeDReferenceFilesLoad) {
 }
 
 TEST(Scenario, SkipTarget) {
-  const Scenario s = parse_scenario(sine_text(), source_dir(), TargetLoading::Skip);
+  const RunModel s = parse_scenario(sine_text(), source_dir(), TargetLoading::Skip);
   EXPECT_EQ(s.target, nullptr);
 }
 
@@ -237,7 +238,7 @@ TEST(ScenarioErrors, Waypoints) {
       "target { sine { origin { x: 50 y: 295 } velocity { x: 35 y: 0 } amplitude { x: 0 y: -35 } omega: 1 phase: 0 } }";
   const std::string ok = replaced(sine_text(), target_line,
                                   "target { waypoints { points { t: 0 q { x: 0 y: 0 } } points { t: 1 q { x: 10 y: 0 } } } }");
-  const Scenario s = parse_scenario(ok, source_dir());
+  const RunModel s = parse_scenario(ok, source_dir());
   EXPECT_NEAR(s.target->position(0.5).x(), 5.0, 1e-12);
   const std::string bad = replaced(sine_text(), target_line,
                                    "target { waypoints { points { t: 1 q { x: 0 y: 0 } } points { t: 1 q { x: 10 y: 0 } } } }");

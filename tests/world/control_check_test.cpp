@@ -9,13 +9,14 @@
 
 #include "flocktrack/common/control_law.hpp"
 #include "flocktrack/common/neighbour_grid.hpp"
+#include "flocktrack/common/run_model.hpp"
 #include "flocktrack/io/scenario.hpp"
 
 namespace flocktrack::world {
 namespace {
 
 struct Fixture {
-  io::Scenario scenario = io::load_scenario_file(FLOCKTRACK_SOURCE_DIR "/scenarios/sine.pbtxt");
+  RunModel scenario = io::load_scenario_file(FLOCKTRACK_SOURCE_DIR "/scenarios/sine.pbtxt");
   FlockModel model = scenario.model(Law::MultiCom);
   // Three agents in a line, 5 m apart: 0–1 and 1–2 are neighbours (r = 9), 0–2 are not.
   std::vector<AgentState> agents{{0, Vec(0, 0, 0), Vec(1, 0, 0)},

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "flocktrack/common/initial_state.hpp"
+#include "flocktrack/common/run_model.hpp"
 #include "flocktrack/io/state_csv.hpp"
 #include "flocktrack/world/simulation.hpp"
 #include "record_reader.hpp"
@@ -130,7 +131,7 @@ struct Reference {
   std::vector<AgentState> final_state;
 };
 
-Reference reference_run(const io::Scenario& s, Law law, std::vector<AgentState> initial) {
+Reference reference_run(const RunModel& s, Law law, std::vector<AgentState> initial) {
   Simulation sim(s, law, std::move(initial));
   Reference ref;
   for (int k = 1; k <= s.steps; ++k) {
@@ -157,7 +158,7 @@ TEST_P(SimCliTinyRun, OutputFolderMatchesTheSimulation) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_HAS(r.out, "100 steps of 8 agents");
 
-  const io::Scenario s = io::load_scenario_file(tiny_path());
+  const RunModel s = io::load_scenario_file(tiny_path());
   const Reference ref = reference_run(s, law, random_initial_state(s.agents, s.dimensions, s.seed, s.box_lo, s.box_hi));
 
   // metrics.csv: exact header, one row per step, equal to the Simulation's metrics
@@ -227,14 +228,14 @@ INSTANTIATE_TEST_SUITE_P(Laws, SimCliTinyRun, ::testing::Values(Law::NoCom, Law:
 TEST(SimCli, InitialStateFileRun) {
   // --initial: the run starts from the file and matches the Simulation from it.
   const auto dir = scratch_dir();
-  const io::Scenario s = io::load_scenario_file(tiny_path());
+  const RunModel s = io::load_scenario_file(tiny_path());
   auto initial = random_initial_state(5, 2, 7, 0, 20);
   for (auto& a : initial) a.p = Vec(1, -1, 0);
   io::write_state_csv(dir / "init.csv", initial, 2);
   const Result r = run(dir, "sim --scenario " + quoted(tiny_path()) + " --law single --steps 40 --initial " +
                                 quoted(dir / "init.csv") + " --out " + quoted(dir / "run"));
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  io::Scenario short_run = s;
+  RunModel short_run = s;
   short_run.steps = 40;
   short_run.agents = 5;
   const Reference ref = reference_run(short_run, Law::SingleCom, initial);

@@ -10,6 +10,7 @@
 #include <tuple>
 
 #include "flocktrack/common/initial_state.hpp"
+#include "flocktrack/common/run_model.hpp"
 #include "flocktrack/io/scenario.hpp"
 #include "test_files.hpp"
 
@@ -18,22 +19,22 @@ namespace {
 
 using namespace flocktrack::testing_files;
 
-io::Scenario tiny() { return io::load_scenario_file(source_dir() / "tests/data/tiny.pbtxt"); }
-io::Scenario sine() { return io::load_scenario_file(scenario_path("sine")); }
+RunModel tiny() { return io::load_scenario_file(source_dir() / "tests/data/tiny.pbtxt"); }
+RunModel sine() { return io::load_scenario_file(scenario_path("sine")); }
 
-std::vector<AgentState> initial_of(const io::Scenario& s) {
+std::vector<AgentState> initial_of(const RunModel& s) {
   return random_initial_state(s.agents, s.dimensions, s.seed, s.box_lo, s.box_hi);
 }
 
 TEST(Simulation, TinyScenarioIs100Steps) {
-  const io::Scenario s = tiny();
+  const RunModel s = tiny();
   EXPECT_EQ(s.agents, 8);
   EXPECT_EQ(s.steps, 100);
   EXPECT_EQ(s.name, "tiny");
 }
 
 TEST(Simulation, OneStepIsControlThenSemiImplicitEuler) {
-  const io::Scenario s = sine();
+  const RunModel s = sine();
   for (Law law : {Law::NoCom, Law::SingleCom, Law::MultiCom}) {
     Simulation sim(s, law, initial_of(s));
     for (int k = 0; k < 5; ++k) sim.step();  // somewhere with nonzero velocities
@@ -61,7 +62,7 @@ TEST(Simulation, OneStepIsControlThenSemiImplicitEuler) {
 }
 
 TEST(Simulation, NeighbourListsStayExact) {
-  const io::Scenario s = sine();
+  const RunModel s = sine();
   Simulation sim(s, Law::MultiCom, initial_of(s));
   for (int k = 0; k < 300; ++k) {
     sim.step();
@@ -74,7 +75,7 @@ TEST(Simulation, NeighbourListsStayExact) {
 }
 
 TEST(Simulation, MetricsOfTheCurrentState) {
-  const io::Scenario s = sine();
+  const RunModel s = sine();
   Simulation sim(s, Law::SingleCom, initial_of(s));
   for (int k = 0; k < 10; ++k) sim.step();
   const FlockMetrics m = sim.metrics();
@@ -90,7 +91,7 @@ TEST(Simulation, MetricsOfTheCurrentState) {
 }
 
 TEST(Simulation, Reproducible) {
-  const io::Scenario s = sine();
+  const RunModel s = sine();
   Simulation a(s, Law::MultiCom, initial_of(s)), b(s, Law::MultiCom, initial_of(s));
   for (int k = 0; k < 200; ++k) a.step(), b.step();
   for (std::size_t i = 0; i < a.agents().size(); ++i) {
@@ -100,7 +101,7 @@ TEST(Simulation, Reproducible) {
 }
 
 TEST(Simulation, AdvanceWithGivenControls) {
-  const io::Scenario s = tiny();
+  const RunModel s = tiny();
   Simulation sim(s, Law::NoCom, initial_of(s));
   std::vector<Vec> u(sim.agents().size(), Vec(1, -2, 0));
   const AgentState first = sim.agents()[0];
@@ -114,7 +115,7 @@ TEST(Simulation, AdvanceWithGivenControls) {
 }
 
 TEST(Simulation, RemoveAgent) {
-  const io::Scenario s = tiny();
+  const RunModel s = tiny();
   Simulation sim(s, Law::MultiCom, initial_of(s));
   sim.remove_agent(3);
   ASSERT_EQ(sim.agents().size(), 7u);
@@ -127,18 +128,18 @@ TEST(Simulation, RemoveAgent) {
 }
 
 TEST(Simulation, RejectsBadInput) {
-  const io::Scenario s = tiny();
+  const RunModel s = tiny();
   auto agents = initial_of(s);
   std::swap(agents[0], agents[1]);
   EXPECT_THROW(Simulation(s, Law::MultiCom, agents), std::invalid_argument);
-  io::Scenario no_target = io::parse_scenario(s.text, source_dir(), io::TargetLoading::Skip);
+  RunModel no_target = io::parse_scenario(s.text, source_dir(), io::TargetLoading::Skip);
   EXPECT_THROW(Simulation(no_target, Law::MultiCom, initial_of(s)), std::invalid_argument);
 }
 
 
 TEST(Simulation, InitialStateOutOfBoundsIsStateDiverged) {
   // Issue 17.1: --initial with qx = ±1e308 hung the neighbour search.
-  const io::Scenario s = tiny();
+  const RunModel s = tiny();
   for (const auto& [q, p, message] :
        {std::tuple{Vec(-1e308, 0, 0), Vec::Zero().eval(), "agent 1 position qx = -1e+308 is beyond its bound"},
         std::tuple{Vec(0, 2e9, 0), Vec::Zero().eval(), "agent 1 position qy = 2000000000 is beyond its bound"},
@@ -162,7 +163,7 @@ TEST(Simulation, InitialStateOutOfBoundsIsStateDiverged) {
 
 TEST(Simulation, AdvanceToAnAbsurdStateThrowsAndKeepsTheLastGoodState) {
   // Issue 17.4: a control of 1e300 was integrated as if it were a force.
-  const io::Scenario s = tiny();
+  const RunModel s = tiny();
   Simulation sim(s, Law::NoCom, initial_of(s));
   sim.step();
   const std::vector<AgentState> good(sim.agents().begin(), sim.agents().end());
@@ -190,7 +191,7 @@ TEST(Simulation, AdvanceToAnAbsurdStateThrowsAndKeepsTheLastGoodState) {
 TEST(Simulation, BoundsAreFarAboveThePapersRuns) {
   // Every law on both reference trajectories stays 1000x inside the bounds.
   for (const char* name : {"sine", "circle"}) {
-    const io::Scenario s = io::load_scenario_file(scenario_path(name));
+    const RunModel s = io::load_scenario_file(scenario_path(name));
     for (Law law : {Law::NoCom, Law::SingleCom, Law::MultiCom}) {
       Simulation sim(s, law, initial_of(s));
       double q_max = 0, p_max = 0;

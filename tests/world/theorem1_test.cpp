@@ -15,6 +15,7 @@
 #include <iostream>
 
 #include "flocktrack/common/initial_state.hpp"
+#include "flocktrack/common/run_model.hpp"
 #include "flocktrack/world/simulation.hpp"
 #include "test_files.hpp"
 
@@ -30,7 +31,7 @@ struct Gap {
 };
 
 Gap theorem1_gap(const std::string& scenario_name, Law law, double c1_com, double c2_com) {
-  const io::Scenario s = io::load_scenario_file(scenario_path(scenario_name));
+  const RunModel s = io::load_scenario_file(scenario_path(scenario_name));
   EXPECT_TRUE(s.obstacles.empty()) << "Theorem 1 is about free space";
   Simulation sim(s, law, random_initial_state(s.agents, s.dimensions, s.seed, s.box_lo, s.box_hi));
   const CentreOfMass start = flock_centre_of_mass(sim.agents());
@@ -63,7 +64,7 @@ void report(const std::string& key, const Gap& g) {
 class Theorem1 : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(Theorem1, SingleComFollowsTheAveragedLaw) {
-  const io::Scenario s = io::load_scenario_file(scenario_path(GetParam()));
+  const RunModel s = io::load_scenario_file(scenario_path(GetParam()));
   const Gap g = theorem1_gap(GetParam(), Law::SingleCom, s.gains.c1_sc, s.gains.c2_sc);
   report(GetParam() + "_single", g);
   EXPECT_LT(g.q, 1e-9);
@@ -81,7 +82,7 @@ TEST_P(Theorem1, NoComFollowsTheAveragedLaw) {
 }
 
 TEST_P(Theorem1, MultiComGapReported) {
-  const io::Scenario s = io::load_scenario_file(scenario_path(GetParam()));
+  const RunModel s = io::load_scenario_file(scenario_path(GetParam()));
   // The closest linear model: the Multi-CoM term as if every local CoM were q̄.
   const Gap g = theorem1_gap(GetParam(), Law::MultiCom, s.gains.c1_mc, s.gains.c2_mc);
   report(GetParam() + "_multi", g);

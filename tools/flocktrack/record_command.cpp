@@ -10,6 +10,7 @@
 #include <string>
 
 #include "commands.hpp"
+#include "flocktrack/common/run_model.hpp"
 #include "flocktrack/io/json.hpp"
 #include "flocktrack/io/record_file.hpp"
 #include "flocktrack/io/run_recorder.hpp"
@@ -84,7 +85,7 @@ void print_json(const io::RecordCheck& r) {
   io::JsonObject j;
   if (r.has_header) {
     try {
-      io::Scenario s = io::parse_scenario(r.scenario_text, {}, io::TargetLoading::Skip);
+      RunModel s = io::parse_scenario(r.scenario_text, {}, io::TargetLoading::Skip);
       s.agents = r.agents;  // as run (--agents may have overridden the file)
       s.seed = r.seed;
       j = io::run_description(s, r.law, r.source, r.dds);

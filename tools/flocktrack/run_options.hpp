@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "delay_queue.hpp"
+#include "flocktrack/common/run_model.hpp"
 #include "flocktrack/io/scenario.hpp"
 #include "flocktrack/transport/domain_lease.hpp"
 #include "launcher_faults.hpp"
@@ -15,7 +16,7 @@ namespace flocktrack::cli {
 
 // What one `flocktrack run` was asked to do, validated.
 struct RunPlan {
-  io::Scenario scenario;  // steps cut to --steps
+  RunModel scenario;  // steps cut to --steps
   std::string law, out_dir, mode;
   std::string dds;                     // the world's vendor
   std::vector<std::string> agent_dds;  // the vendors the agents cycle through

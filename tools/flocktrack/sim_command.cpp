@@ -6,6 +6,7 @@
 
 #include "commands.hpp"
 #include "flocktrack/common/initial_state.hpp"
+#include "flocktrack/common/run_model.hpp"
 #include "flocktrack/io/cli.hpp"
 #include "flocktrack/io/run_recorder.hpp"
 #include "flocktrack/io/state_csv.hpp"
@@ -16,7 +17,7 @@ namespace flocktrack::cli {
 namespace {
 
 struct SimSetup {
-  io::Scenario scenario;
+  RunModel scenario;
   Law law = Law::MultiCom;
   std::vector<AgentState> initial;
   std::filesystem::path out;

@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "flocktrack/common/run_model.hpp"
 #include "flocktrack/io/cli.hpp"
 #include "flocktrack/io/read_file.hpp"
 #include "flocktrack/io/scenario.hpp"
@@ -42,7 +43,7 @@ struct Sample {
 
 // The built-in motion at t = k·dt, exactly as the world computes it
 // (Simulation::target_now: state_at(motion, step·dt, dt)).
-std::vector<Sample> motion_samples(const io::Scenario& s, int steps) {
+std::vector<Sample> motion_samples(const RunModel& s, int steps) {
   std::vector<Sample> out;
   for (int k = 0; k <= steps; ++k) {
     const double t = k * s.dt;
@@ -142,7 +143,7 @@ TargetRun open_target_run(const io::CommandLine& cl) {
   TargetRun run;
   spdlog::set_default_logger(spdlog::stderr_color_st("flocktrack"));
   spdlog::set_level(spdlog::level::from_str(cl.get("log-level")));
-  const io::Scenario scenario = io::load_scenario_file(cl.get("scenario"));
+  const RunModel scenario = io::load_scenario_file(cl.get("scenario"));
   const int steps = static_cast<int>(cl.get_int_optional("steps", 1, scenario.steps).value_or(scenario.steps));
   if (auto csv = cl.get_optional("csv")) run.samples = csv_samples(*csv, scenario.dimensions, scenario.dt, steps);
   else run.samples = motion_samples(scenario, steps);

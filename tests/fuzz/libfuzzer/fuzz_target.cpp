@@ -12,6 +12,7 @@
 #include <string>
 
 #include "../fuzz_inputs.hpp"
+#include "flocktrack/common/run_model.hpp"
 
 namespace {
 
@@ -25,7 +26,7 @@ const std::filesystem::path& scratch() {
   return dir;
 }
 
-[[maybe_unused]] const flocktrack::io::Scenario& tiny() {
+[[maybe_unused]] const flocktrack::RunModel& tiny() {
   static const auto s = flocktrack::io::load_scenario_file(FLOCKTRACK_SOURCE_DIR "/tests/data/tiny.pbtxt");
   return s;
 }

@@ -1,17 +1,15 @@
-// A validated scenario: the model parameters, the target, the run length.
-// Loaded from protobuf text; every rule broken is reported as a
-// ScenarioError that names the field, the value and the rule.
+// Loading a scenario: protobuf text in, a validated RunModel out (the model
+// parameters, the target, the run length). Every rule broken is reported as
+// a ScenarioError that names the field, the value and the rule.
 #pragma once
 
 #include <cstdint>
 #include <filesystem>
-#include <memory>
-#include <optional>
 #include <stdexcept>
 #include <string>
-#include <vector>
 
-#include "flocktrack/common/flock.hpp"
+#include "flocktrack/common/run_model.hpp"
+// Complete type for the model's target, for callers that sample it.
 #include "flocktrack/target/motion.hpp"
 
 namespace flocktrack::io {
@@ -21,25 +19,10 @@ class ScenarioError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-struct Scenario {
-  std::string name;
-  int dimensions = 2;
-  int agents = 0;
-  std::uint64_t seed = 0;
-  double box_lo = 0.0, box_hi = 0.0;
-  double dt = 0.0;
-  double duration = 0.0;
-  int steps = 0;  // duration / dt
-  FlockParams params;
-  Gains gains;
-  std::vector<Obstacle> obstacles;
-  std::optional<double> gap_time;
-  // Null when loaded with TargetLoading::Skip (agents get the target from the world).
-  std::shared_ptr<const target::Motion> target;
-  std::string text;  // the protobuf text it was parsed from
-
-  FlockModel model(Law law) const { return {law, params, gains, obstacles, dimensions}; }
-};
+// The model itself lives in common (run_model.hpp); io only parses and
+// validates it. The alias keeps io::Scenario spelling valid while callers move
+// to RunModel.
+using Scenario = flocktrack::RunModel;
 
 enum class TargetLoading { Load, Skip };
 
@@ -57,14 +40,14 @@ inline constexpr double kMaxInitialNeighbours = 100;
 // Throw ScenarioError stating the bound. parse_scenario calls both; a command
 // that overrides the agents or steps (--agents, --steps, --initial) calls them again.
 void check_run_size(std::int64_t agents, std::int64_t steps);
-void check_initial_density(const Scenario& scenario);
-double initial_neighbours_per_agent(const Scenario& scenario);
+void check_initial_density(const RunModel& scenario);
+double initial_neighbours_per_agent(const RunModel& scenario);
 
 // Throws ScenarioError. A replay CSV must be a relative path inside base_dir
 // (no '..', not absolute, not a symbolic link out of it).
-Scenario parse_scenario(const std::string& text, const std::filesystem::path& base_dir,
+RunModel parse_scenario(const std::string& text, const std::filesystem::path& base_dir,
                         TargetLoading target_loading = TargetLoading::Load);
 // Reads at most kMaxScenarioBytes (read_file.hpp).
-Scenario load_scenario_file(const std::filesystem::path& path);
+RunModel load_scenario_file(const std::filesystem::path& path);
 
 }  // namespace flocktrack::io
