@@ -26,6 +26,8 @@ using std::chrono::milliseconds;
 using transport::Body;
 using transport::Control;
 using transport::NeighborState;
+using transport::Ownership;
+using transport::ParticipantKey;
 using transport::RunPhase;
 using transport::RunStatus;
 
@@ -83,7 +85,8 @@ class Session {
     join_writer_ = p_.create_writer<transport::JoinRequest>();
     control_writer_ = p_.create_writer<Control>();
     std::vector<transport::RunConfig> configs;
-    const Wait w = wait_until([&] { return config_reader_->take(configs) > 0 || !configs.empty(); },
+    std::vector<ParticipantKey> senders;
+    const Wait w = wait_until([&] { return config_reader_->take(configs, &senders) > 0 || !configs.empty(); },
                               Clock::now() + options_.join_timeout, "the world's run configuration");
     if (w != Wait::Ready) return w;
     for (const auto& c : configs)
@@ -91,6 +94,7 @@ class Session {
         return fail("two worlds on this domain (run ids " + std::to_string(configs.front().run_id) + " and " +
                     std::to_string(c.run_id) + "): use a domain of your own");
     config_ = configs.front();
+    world_ = senders.front();  // the world: our id and the roster count only from it
     try {
       scenario_ = io::parse_scenario(config_.scenario_text, ".", io::TargetLoading::Skip);
     } catch (const std::exception& e) {
@@ -123,7 +127,7 @@ class Session {
     CellScheme cells = options_.cells;
     cells.dimensions = scenario_.dimensions;
     everyone_ = law_ == Law::SingleCom;  // Single-CoM hears all agents, on purpose
-    exchange_.emplace(p_, scenario_.params.r, cells, everyone_);
+    exchange_.emplace(p_, scenario_.params.r, cells, everyone_, world_, config_.run_id, config_.agents);
     inbox_.emplace(id_, static_cast<std::int32_t>(config_.agents));
     last_load_ = p_.counters().snapshot();
     return Wait::Ready;
@@ -285,12 +289,21 @@ class Session {
   // is over for us.
   Wait take_all() {
     statuses_.clear();
-    status_reader_->take(statuses_);
-    for (const RunStatus& s : statuses_) {
+    status_senders_.clear();
+    status_reader_->take(statuses_, &status_senders_);
+    for (std::size_t i = 0; i < statuses_.size(); ++i) {
+      const RunStatus& s = statuses_[i];
       if (config_.run_id == 0) continue;  // not joined to a run yet (the world heartbeats anyway)
       if (s.run_id != config_.run_id) {
         if (foreign_runs_.insert(s.run_id).second)
           spdlog::warn("agent {}: ignored a run status of another run (id {})", getpid(), s.run_id);
+        continue;
+      }
+      if (status_senders_[i] != world_) {  // the run's id is public (ft_config): the sender is what counts
+        if (!warned_forged_status_)
+          spdlog::warn("agent {}: ignored a run status of this run from participant {}, which is not the world",
+                       getpid(), transport::key_text(status_senders_[i]));
+        warned_forged_status_ = true;
         continue;
       }
       world_seen_ = Clock::now();
@@ -306,15 +319,18 @@ class Session {
     if (ended_ || stop_.load()) return Wait::Ended;
 
     assignments_.clear();
-    if (assignment_reader_) assignment_reader_->take(assignments_);
-    for (const auto& a : assignments_) {
-      if (a.token == token_) id_ = a.id;
-    }
+    assignment_senders_.clear();
+    if (assignment_reader_) assignment_reader_->take(assignments_, &assignment_senders_);
+    for (std::size_t i = 0; i < assignments_.size(); ++i)
+      if (assignments_[i].token == token_ && assignment_senders_[i] == world_) id_ = assignments_[i].id;
 
     if (body_reader_) {
       bodies_.clear();
-      body_reader_->take(bodies_);
-      for (const Body& b : bodies_) {
+      body_senders_.clear();
+      body_reader_->take(bodies_, &body_senders_);
+      for (std::size_t i = 0; i < bodies_.size(); ++i) {
+        const Body& b = bodies_[i];
+        if (body_senders_[i] != world_) continue;  // only the world moves us
         if (b.id != id_ || b.step != k_) continue;  // repeats of older steps
         // A body the world cannot have sent: a huge expected_neighbours would wait forever.
         if (!plausible(b.q) || !plausible(b.p) || !plausible(b.target_q) || !plausible(b.target_p) || !plausible(b.cell_origin) ||
@@ -327,13 +343,16 @@ class Session {
         have_body_ = true;
       }
     }
-    if (exchange_) take_states();
+    // No state before the roster: until it comes they wait in the readers.
+    if (exchange_ && exchange_->update_roster()) take_states();
     return Wait::Ready;
   }
 
   void take_states() {
     incoming_.clear();
-    exchange_->take(incoming_);
+    refused_.clear();
+    exchange_->take(incoming_, refused_);
+    for (const RefusedState& r : refused_) refuse(r);
     for (const NeighborState& s : incoming_) {
       if (s.id == id_) continue;  // our own sample, delivered inside this process: no traffic
       // The load counts distinct states (what range-limited discovery
@@ -350,6 +369,18 @@ class Session {
                      : verdict == Offer::OutOfStep ? "not the current or next step"
                                                    : "conflicts with the state already received");
     }
+  }
+
+  // A state not from its id's holder: counted, logged once per sender.
+  void refuse(const RefusedState& r) {
+    ++rx_states_;
+    ++rejected_;
+    if (refused_senders_.insert(r.sender).second)
+      spdlog::warn("agent {}: rejected a state for id {} (step {}) from participant {}: {}; further ones from it are "
+                   "counted only",
+                   id_, r.state.id, r.state.step, transport::key_text(r.sender),
+                   r.why == Ownership::Impostor ? "the world gave that id to another participant"
+                                                : "the world gave that id to no one");
   }
 
   // ---- repeats ------------------------------------------------------------------
@@ -446,6 +477,7 @@ class Session {
   std::uint64_t token_ = 0;
   std::int32_t id_ = -1;
   std::uint32_t k_ = 0;
+  ParticipantKey world_{};
 
   Body body_;
   bool have_body_ = false;
@@ -475,6 +507,10 @@ class Session {
 
   std::vector<RunStatus> statuses_;
   std::vector<transport::Assignment> assignments_;
+  std::vector<ParticipantKey> assignment_senders_, status_senders_, body_senders_;
+  bool warned_forged_status_ = false;
+  std::vector<RefusedState> refused_;
+  std::set<ParticipantKey> refused_senders_;
   std::vector<Body> bodies_;
   std::vector<NeighborState> incoming_;
   std::set<std::uint64_t> foreign_runs_;

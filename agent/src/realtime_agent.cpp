@@ -27,6 +27,8 @@ using std::chrono::milliseconds;
 using transport::Body;
 using transport::Control;
 using transport::NeighborState;
+using transport::Ownership;
+using transport::ParticipantKey;
 using transport::RunPhase;
 using transport::RunStatus;
 
@@ -62,8 +64,9 @@ class RealtimeSession {
     join_writer_ = p_.create_writer<transport::JoinRequest>();
     control_writer_ = p_.create_writer<Control>();
     std::vector<transport::RunConfig> configs;
+    std::vector<ParticipantKey> senders;
     const auto deadline = Clock::now() + options_.join_timeout;
-    while (config_reader_->take(configs) == 0 && configs.empty()) {
+    while (config_reader_->take(configs, &senders) == 0 && configs.empty()) {
       if (stop_.load()) return Wait::Ended;
       if (Clock::now() >= deadline) return fail("timed out waiting for the world's run configuration");
       p_.wait_for_data(milliseconds(100));
@@ -73,6 +76,7 @@ class RealtimeSession {
         return fail("two worlds on this domain (run ids " + std::to_string(configs.front().run_id) + " and " +
                     std::to_string(c.run_id) + "): use a domain of your own");
     config_ = configs.front();
+    world_ = senders.front();  // the world: our id and the roster count only from it
     try {
       scenario_ = io::parse_scenario(config_.scenario_text, ".", io::TargetLoading::Skip);
     } catch (const std::exception& e) {
@@ -103,7 +107,9 @@ class RealtimeSession {
     CellScheme cells = options_.cells;
     cells.dimensions = scenario_.dimensions;
     everyone_ = law_ == Law::SingleCom;
-    exchange_.emplace(p_, scenario_.params.r, cells, everyone_);
+    // Late joiners take ids past the flock's size: the bound is the scenario's.
+    exchange_.emplace(p_, scenario_.params.r, cells, everyone_, world_, config_.run_id,
+                      static_cast<int>(io::kMaxAgents));
     fresh_.emplace(id_);
     body_at_ = Clock::now();  // the 2 s without a body (loop) count from here
     last_load_ = p_.counters().snapshot();
@@ -244,26 +250,34 @@ class RealtimeSession {
 
   Wait take_all() {
     statuses_.clear();
-    status_reader_->take(statuses_);
-    for (const RunStatus& s : statuses_) {
-      if (config_.run_id == 0 || s.run_id != config_.run_id) continue;
+    status_senders_.clear();
+    status_reader_->take(statuses_, &status_senders_);
+    for (std::size_t i = 0; i < statuses_.size(); ++i) {
+      const RunStatus& s = statuses_[i];
+      // The run's id is public (ft_config): the world is told by its participant.
+      if (config_.run_id == 0 || s.run_id != config_.run_id || status_senders_[i] != world_) continue;
       world_seen_ = Clock::now();
       if (s.phase != RunPhase::Running) ended_ = true;
     }
     if (ended_ || stop_.load()) return Wait::Ended;
 
     assignments_.clear();
-    assignment_reader_->take(assignments_);
-    for (const auto& a : assignments_) {
-      if (a.token != token_) continue;
+    assignment_senders_.clear();
+    assignment_reader_->take(assignments_, &assignment_senders_);
+    for (std::size_t i = 0; i < assignments_.size(); ++i) {
+      const transport::Assignment& a = assignments_[i];
+      if (a.token != token_ || assignment_senders_[i] != world_) continue;
       if (id_ >= 0 && a.id != id_)
         return fail("the world dropped this agent at its step " + std::to_string(body_.step) + "; exiting");
       id_ = a.id;
     }
     if (body_reader_) {
       bodies_.clear();
-      body_reader_->take(bodies_);
-      for (const Body& b : bodies_) {
+      body_senders_.clear();
+      body_reader_->take(bodies_, &body_senders_);
+      for (std::size_t i = 0; i < bodies_.size(); ++i) {
+        const Body& b = bodies_[i];
+        if (body_senders_[i] != world_) continue;  // only the world moves us
         if (b.id != id_ || (have_body_ && b.step <= body_.step)) continue;  // late or repeated
         if (!plausible(b.q) || !plausible(b.p)) return fail("the world sent an implausible body");
         world_seen_ = Clock::now();
@@ -272,8 +286,11 @@ class RealtimeSession {
       }
     }
     if (exchange_) {
+      exchange_->update_roster();
       incoming_.clear();
-      exchange_->take(incoming_);
+      refused_.clear();
+      exchange_->take(incoming_, refused_);
+      for (const RefusedState& r : refused_) refuse(r);
       for (const NeighborState& s : incoming_) {
         if (s.id == id_) continue;
         ++rx_states_;
@@ -285,6 +302,19 @@ class RealtimeSession {
       }
     }
     return Wait::Ready;
+  }
+
+  // A state for another participant's id: counted, logged once per sender. An
+  // id the roster does not give yet is a late joiner we have not heard of:
+  // left out until the world's next roster names it.
+  void refuse(const RefusedState& r) {
+    if (r.why != Ownership::Impostor) return;
+    ++rx_states_;
+    ++rejected_;
+    if (refused_senders_.insert(r.sender).second)
+      spdlog::warn("agent {}: rejected a state for id {} from participant {}: the world gave that id to another "
+                   "participant; further ones from it are counted only",
+                   id_, r.state.id, transport::key_text(r.sender));
   }
 
   void write_stats() const {
@@ -328,6 +358,7 @@ class RealtimeSession {
   bool everyone_ = false;
   std::uint64_t token_ = 0;
   std::int32_t id_ = -1;
+  ParticipantKey world_{};
 
   Body body_;
   bool have_body_ = false, new_body_ = false;
@@ -344,6 +375,9 @@ class RealtimeSession {
 
   std::vector<RunStatus> statuses_;
   std::vector<transport::Assignment> assignments_;
+  std::vector<ParticipantKey> assignment_senders_, status_senders_, body_senders_;
+  std::vector<RefusedState> refused_;
+  std::set<ParticipantKey> refused_senders_;
   std::vector<Body> bodies_;
   std::vector<NeighborState> incoming_;
   std::set<int> reported_bad_;

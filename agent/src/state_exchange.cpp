@@ -1,11 +1,36 @@
 #include "flocktrack/agent/state_exchange.hpp"
 
+#include <stdexcept>
+
 namespace flocktrack::agent {
 
 using transport::NeighborState;
+using transport::Ownership;
+using transport::ParticipantKey;
 
-StateExchange::StateExchange(transport::Participant& participant, double r, CellScheme cells, bool everyone)
-    : participant_(participant), cells_(cells), everyone_(everyone), subscription_(r, cells) {}
+StateExchange::StateExchange(transport::Participant& participant, double r, CellScheme cells, bool everyone,
+                             const ParticipantKey& world, std::uint64_t run_id, int max_ids)
+    : participant_(participant), cells_(cells), everyone_(everyone), subscription_(r, cells), world_(world),
+      run_id_(run_id), max_ids_(max_ids), roster_reader_(participant.create_reader<transport::Roster>()) {}
+
+bool StateExchange::update_roster() {
+  rosters_.clear();
+  roster_senders_.clear();
+  roster_reader_->take(rosters_, &roster_senders_);
+  for (std::size_t i = 0; i < rosters_.size(); ++i) {
+    if (rosters_[i].run_id != run_id_) continue;  // another run's world: the run's own checks tell
+    if (roster_senders_[i] != world_) {
+      ++foreign_rosters_;
+      continue;
+    }
+    try {
+      owners_ = transport::IdOwners::from_roster(rosters_[i], max_ids_);
+    } catch (const std::invalid_argument& e) {
+      throw std::runtime_error(std::string("the world sent a roster that does not parse: ") + e.what());
+    }
+  }
+  return owners_.has_value();
+}
 
 void StateExchange::follow(const Vec& q) {
   if (everyone_) {
@@ -35,7 +60,7 @@ void StateExchange::follow(const Vec& q) {
   if (!subscription_.update(q, wanted)) return;
   for (auto it = readers_.begin(); it != readers_.end();) {
     if (wanted.count(it->first) == 0) {
-      it->second->take(kept_);  // nothing received is lost with the reader
+      it->second->take(kept_, &kept_senders_);  // nothing received is lost with the reader
       it = readers_.erase(it);
     } else {
       ++it;
@@ -53,7 +78,7 @@ void StateExchange::follow(const Vec& q) {
 
 void StateExchange::renew() {
   for (auto& [subtopic, reader] : readers_) {
-    reader->take(kept_);
+    reader->take(kept_, &kept_senders_);
     reader.reset();
     reader = everyone_ ? participant_.create_reader<NeighborState>({"all"})
                        : participant_.create_reader<NeighborState>(interest_.at(subtopic), subtopic);
@@ -66,10 +91,21 @@ std::uint64_t StateExchange::reader_matches() const {
   return matches_of_replaced_writers_ + (writer_ ? writer_->reader_matches() : 0);
 }
 
-void StateExchange::take(std::vector<NeighborState>& out) {
-  out.insert(out.end(), kept_.begin(), kept_.end());
+void StateExchange::take(std::vector<NeighborState>& out, std::vector<RefusedState>& refused) {
+  taken_.swap(kept_);
+  taken_senders_.swap(kept_senders_);
   kept_.clear();
-  for (auto& [subtopic, reader] : readers_) reader->take(out);
+  kept_senders_.clear();
+  for (auto& [subtopic, reader] : readers_) reader->take(taken_, &taken_senders_);
+  for (std::size_t i = 0; i < taken_.size(); ++i) {
+    const ParticipantKey& sender = taken_senders_[i];
+    if (sender == ParticipantKey{}) continue;
+    const Ownership o = owners_ ? owners_->check(taken_[i].id, sender) : Ownership::Unknown;
+    if (o == Ownership::Owner) out.push_back(taken_[i]);
+    else refused.push_back({taken_[i], sender, o});
+  }
+  taken_.clear();
+  taken_senders_.clear();
 }
 
 }  // namespace flocktrack::agent

@@ -8,6 +8,7 @@ add_library(flocktrack_transport
   lock_file.cpp
   domain_lease.cpp
   security_store.cpp
+  id_owners.cpp
 )
 add_library(flocktrack::transport ALIAS flocktrack_transport)
 target_include_directories(flocktrack_transport PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/../include)

@@ -2,6 +2,7 @@
 
 #include <string>
 #include <type_traits>
+#include <vector>
 
 #include "flocktrack/transport/message_fields.hpp"
 
@@ -24,6 +25,10 @@ class CdrSize {
   void add(const std::string& s) {
     prim(4);                // length, including the terminating NUL
     body_ += s.size() + 1;  // chars are 1-byte aligned
+  }
+  void add(const std::vector<std::uint8_t>& octets) {
+    prim(4);  // length
+    body_ += octets.size();
   }
   void add(const StepLoad& m);
   std::uint64_t total() const { return 4 + body_; }
@@ -50,6 +55,7 @@ FLOCKTRACK_SIZE_OF(JoinRequest, FLOCKTRACK_JOIN_REQUEST_FIELDS)
 FLOCKTRACK_SIZE_OF(Assignment, FLOCKTRACK_ASSIGNMENT_FIELDS)
 FLOCKTRACK_SIZE_OF(RunConfig, FLOCKTRACK_RUN_CONFIG_FIELDS)
 FLOCKTRACK_SIZE_OF(RunStatus, FLOCKTRACK_RUN_STATUS_FIELDS)
+FLOCKTRACK_SIZE_OF(Roster, FLOCKTRACK_ROSTER_FIELDS)
 FLOCKTRACK_SIZE_OF(Body, FLOCKTRACK_BODY_FIELDS)
 FLOCKTRACK_SIZE_OF(NeighborState, FLOCKTRACK_NEIGHBOR_STATE_FIELDS)
 FLOCKTRACK_SIZE_OF(Control, FLOCKTRACK_CONTROL_FIELDS)

@@ -20,6 +20,7 @@ constexpr TopicRow row() {
 constexpr TopicRow kTopics[kTopicCount] = {
     row<JoinRequest>(), row<Assignment>(), row<RunConfig>(), row<RunStatus>(),
     row<Body>(),        row<NeighborState>(), row<Control>(), row<TargetSample>(),
+    row<Roster>(),
 };
 
 const TopicRow& lookup(Topic topic) {

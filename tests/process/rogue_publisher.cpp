@@ -12,6 +12,10 @@
 //   copied-status   RunStatus{the run's own id (read from ft_config), Aborted}
 //   forged-joins    --count JoinRequests with random tokens (pid 0, host "rogue": not a local agent)
 //   forged-config   a RunConfig of another run id: a second world on the domain
+//   replay          every NeighborState and Control it overhears, sent again unchanged
+//                   every 100 ms from its own participant (old steps, true values)
+//   flood           on every Body(i, k): --count states of id i for steps k and k + 1
+//                   and --count controls for (i, k), each a little off, as fast as it can
 // The state modes listen where the agents write (--cells, see
 // state_channels()). --agents bounds the ids whose bodies it
 // overhears. It prints what it sent on exit.
@@ -172,6 +176,60 @@ void forged_states_ahead(Attack& a, const std::string& cells, int agents, Forge 
   });
 }
 
+// Samples an honest agent wrote, written again by us: the values are true,
+// the steps old, the sender wrong.
+void replay(Attack& a, const std::string& cells) {
+  auto channels = state_channels(a.p, cells);
+  auto control_reader = a.p.create_reader<transport::Control>();
+  auto control_writer = a.p.create_writer<transport::Control>();
+  std::vector<NeighborState> states;
+  std::vector<transport::Control> controls, got;
+  std::set<std::tuple<int, std::uint32_t>> replayed_controls;
+  while (a.going()) {
+    for (auto& ch : channels) {
+      states.clear();
+      ch.reader->take(states);  // our own replays come back too: sent again, still old
+      for (const auto& s : states) {
+        ch.writer->write(s);
+        ++a.sent;
+      }
+    }
+    got.clear();
+    control_reader->take(got);
+    for (const auto& c : got)
+      if (replayed_controls.insert({c.id, c.step}).second) controls.push_back(c);
+    if (controls.size() > 200) controls.erase(controls.begin(), controls.end() - 200);
+    for (const auto& c : controls) {
+      control_writer->write(c);
+      ++a.sent;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+}
+
+// Many plausible forgeries per step, for the ids and steps the world is on.
+void flood(Attack& a, const std::string& cells, int agents, int count) {
+  auto channels = state_channels(a.p, cells);
+  auto control_writer = a.p.create_writer<transport::Control>();
+  overhear_bodies(a, agents, [&](const transport::Body& b) {
+    for (int i = 0; i < count; ++i) {
+      const double off = 0.01 * (i + 1);
+      for (std::uint32_t step : {b.step, b.step + 1}) {
+        NeighborState f{b.id, step, b.q, b.p};
+        f.q[0] += off;
+        for (auto& ch : channels) ch.writer->write(f);
+        ++a.sent;
+      }
+      transport::Control c;
+      c.id = b.id;
+      c.step = b.step;
+      c.u = {off, -off, 0.0};
+      control_writer->write(c);
+      ++a.sent;
+    }
+  });
+}
+
 void statuses(Attack& a, bool copy_run_id) {
   std::uint64_t run_id = random_u64();
   if (copy_run_id) {
@@ -219,10 +277,10 @@ int main(int argc, char** argv) {
       .option("seconds", "S", "stop after this many seconds", "60")
       .option("mode", "MODE",
               "invalid, huge-control, nan-control, future-step, forged-state, forged-status, copied-status, "
-              "forged-joins or forged-config",
+              "forged-joins, forged-config, replay or flood",
               "invalid")
       .option("agents", "N", "ids 0..N-1 whose bodies the control modes overhear", "10")
-      .option("count", "K", "forged-joins: how many join requests", "10")
+      .option("count", "K", "forged-joins: how many join requests; flood: forgeries per body", "10")
       .option("offset", "X", "forged-state: added to the x component of --field", "0.5")
       .option("field", "q|p", "forged-state: forge the position (m) or the velocity (m/s)", "q")
       .option("ahead", "0|1", "forged-state: forge from the body, before the sender (1), or from its state, after it (0)", "1")
@@ -240,7 +298,8 @@ int main(int argc, char** argv) {
     seconds = cl.get_int("seconds", 1, 3600);
     mode = cl.get("mode");
     const std::set<std::string> modes{"invalid",       "huge-control",  "nan-control",  "future-step",  "forged-state",
-                                      "forged-status", "copied-status", "forged-joins", "forged-config"};
+                                      "forged-status", "copied-status", "forged-joins", "forged-config",
+                                      "replay",        "flood"};
     if (!modes.count(mode)) throw std::invalid_argument("unknown --mode '" + mode + "' (see --help)");
     agents = static_cast<int>(cl.get_int("agents", 1, 10000));
     count = static_cast<int>(cl.get_int("count", 1, 10000));
@@ -275,6 +334,8 @@ int main(int argc, char** argv) {
   else if (mode == "forged-status") statuses(a, false);
   else if (mode == "copied-status") statuses(a, true);
   else if (mode == "forged-joins") joins(a, count);
+  else if (mode == "replay") replay(a, cells);
+  else if (mode == "flood") flood(a, cells, agents, count);
   else config(a);
   std::cout << "flocktrack-rogue: " << mode << ": sent " << a.sent << " samples\n";
   return 0;

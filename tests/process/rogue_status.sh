@@ -2,7 +2,8 @@
 # Issue 17 item 6: RunStatus{Aborted} every 200 ms from outside the run.
 # forged-status (another run id): agents ignore a status of another run (and
 # say so once). copied-status (the run's own id, read from ft_config): what
-# must hold is the same, the run equals flocktrack sim.
+# must hold is the same, the run equals flocktrack sim: agents take a status
+# only from the world's participant (the one that sent the run configuration).
 source "$(dirname "$0")/lib.sh"
 source "$(dirname "$0")/rogue_lib.sh"
 DOMAIN=$1 DDS=$2 MODE=${3:-forged-status}
@@ -13,7 +14,10 @@ flock_run single
 stop_rogue
 expect_unharmed
 if [ "$MODE" = copied-status ]; then
-  echo "PASS: copied-status: the run's own id in a forged Aborted status changed nothing"
+  warned=$(grep -l "ignored a run status of this run from participant" "$WORK"/run/logs/agent-*.log | wc -l)
+  [ "$warned" -gt 0 ] || fail "no agent saw the copied status (rogue: $(cat "$WORK/rogue.txt"))"
+  echo "PASS: copied-status: $warned of $AGENTS agents ignored an Aborted status with the run's own id from a" \
+    "participant other than the world; trajectories unchanged"
   exit 0
 fi
 warned=$(grep -l "ignored a run status of another run" "$WORK"/run/logs/agent-*.log | wc -l)

@@ -36,7 +36,7 @@ const char* kHelp =
     "(identity and permissions CA), one identity per participant (world, agent_0 ..\n"
     "agent_{N-1}, target, observer), the governance (unauthenticated participants not\n"
     "allowed; discovery, liveliness and all topic data encrypted) and one permissions\n"
-    "document per identity (the world writes config/assignment/status/body, agents\n"
+    "document per identity (the world writes config/assignment/status/body/roster, agents\n"
     "join/state/control, target ft_target, observer nothing), each signed by the CA.\n"
     "Use it with FLOCKTRACK_DDS_SECURITY=DIR (docs/security.md).\n\n"
     "  --agents N   agent identities to create, 1..10000\n"
@@ -144,7 +144,7 @@ std::string topics_xml(const std::vector<std::string>& topics) {
 // Topic names with subtopics ("ft_body_a7", "ft_state_r0_0") are matched by
 // the trailing '*' (fnmatch patterns, DDS Security 9.4.1.3).
 std::vector<std::string> writes_of(const std::string& name) {
-  if (name == "world") return {"ft_config", "ft_assignment", "ft_status", "ft_body*"};
+  if (name == "world") return {"ft_config", "ft_assignment", "ft_status", "ft_body*", "ft_roster"};
   if (name == "target") return {"ft_target"};
   if (name == "observer") return {};
   return {"ft_join", "ft_state*", "ft_control*"};  // agent_i

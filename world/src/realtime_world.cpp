@@ -16,6 +16,7 @@
 #include "flocktrack/io/append_file.hpp"
 #include "flocktrack/io/run_recorder.hpp"
 #include "flocktrack/target/motion.hpp"
+#include "flocktrack/transport/id_owners.hpp"
 #include "flocktrack/world/agent_liveness.hpp"
 #include "flocktrack/world/load_accounting.hpp"
 #include "flocktrack/world/simulation.hpp"
@@ -66,6 +67,8 @@ using Clock = std::chrono::steady_clock;
 using std::chrono::milliseconds;
 using transport::Body;
 using transport::Control;
+using transport::Ownership;
+using transport::ParticipantKey;
 using transport::RunPhase;
 
 transport::Vec3 to_vec3(const Vec& v) { return {v.x(), v.y(), v.z()}; }
@@ -139,13 +142,13 @@ class RealtimeSession {
     assignment_writer_ = p_.create_writer<transport::Assignment>();
     join_reader_ = p_.create_reader<transport::JoinRequest>();
     control_reader_ = p_.create_reader<Control>();
+    roster_writer_ = p_.create_writer<transport::Roster>();
     config_writer_->write({run_id_, scenario_.text, std::string(law_name(options_.law)), n_});
     heartbeat(0, true);
   }
 
   Outcome join_all() {
     const auto deadline = Clock::now() + options_.join_timeout;
-    std::vector<transport::JoinRequest> joins;
     while (static_cast<int>(slots_.size()) < n_) {
       if (housekeeping() == Ended) return Ended;
       if (Clock::now() >= deadline) {
@@ -155,10 +158,9 @@ class RealtimeSession {
         return Ended;
       }
       p_.wait_for_data(milliseconds(100));
-      joins.clear();
-      join_reader_->take(joins);
-      for (const auto& j : joins) admit(j);
+      take_joins();
     }
+    roster_writer_->write(owners_.to_roster(run_id_));
     spdlog::info(
         "world: all {} agents joined in {:.2f} s (real-time: {} Hz controls, a body every {} steps, "
         "time scale {})",
@@ -166,8 +168,21 @@ class RealtimeSession {
     return Ok;
   }
 
-  void admit(const transport::JoinRequest& j) {
+  void take_joins() {
+    joins_.clear();
+    join_senders_.clear();
+    join_reader_->take(joins_, &join_senders_);
+    for (std::size_t i = 0; i < joins_.size(); ++i) admit(joins_[i], join_senders_[i]);
+  }
+
+  // The id goes to the participant that asked (its key), one id per participant.
+  void admit(const transport::JoinRequest& j, const ParticipantKey& sender) {
     if (tokens_.count(j.token)) return;
+    if (const std::string why = owners_.refusal(sender); !why.empty()) {
+      if (refused_.insert(j.token).second)
+        spdlog::warn("world: refused a join request from pid {} on {}: {}", j.pid, j.host, why);
+      return;
+    }
     const int capacity = n_ + (sim_ ? rt_.late_joins : 0);
     if (static_cast<int>(slots_.size()) >= capacity) {
       if (refused_.insert(j.token).second)
@@ -190,6 +205,8 @@ class RealtimeSession {
       refused_.insert(j.token);
       return;
     }
+    owners_.assign(id, sender);
+    if (sim_) roster_writer_->write(owners_.to_roster(run_id_));  // a late joiner: the flock must know it
     assignment_writer_->write({j.token, id});
     spdlog::info("world: agent pid {} on {} is id {} ({}/{})", j.pid, j.host, id, id + 1, n_);
     print_line("joined " + std::to_string(id + 1) + " " + std::to_string(n_) + " " + std::to_string(id) + " " +
@@ -354,10 +371,26 @@ class RealtimeSession {
     world_counters_ = now_counters;
   }
 
+  // A control for an id another participant holds: counted, logged once per sender.
+  void reject_impostor(const Control& c, const ParticipantKey& sender) {
+    ++rejected_;
+    ++impostor_controls_;
+    if (impostors_.insert(sender).second)
+      spdlog::warn("world: rejected a control for id {} (step {}) from participant {}, which does not hold that id; "
+                   "further ones from it are counted only",
+                   c.id, c.step, transport::key_text(sender));
+  }
+
   void take_controls(int k) {
     incoming_.clear();
-    control_reader_->take(incoming_);
-    for (const Control& c : incoming_) {
+    control_senders_.clear();
+    control_reader_->take(incoming_, &control_senders_);
+    for (std::size_t i = 0; i < incoming_.size(); ++i) {
+      const Control& c = incoming_[i];
+      if (owners_.check(c.id, control_senders_[i]) == Ownership::Impostor) {
+        reject_impostor(c, control_senders_[i]);
+        continue;
+      }
       if (c.id < 0 || c.id >= static_cast<int>(slots_.size()) || slots_[c.id].dropped) continue;  // gone or unknown
       Slot& slot = slots_[c.id];
       if (c.step > static_cast<std::uint32_t>(k) || !finite(c.u) || std::abs(c.u[0]) > kMaxControl ||
@@ -425,11 +458,7 @@ class RealtimeSession {
       return Ended;
     }
     heartbeat(sim_ ? step_index() : 0, false);
-    if (sim_) {
-      late_joins_.clear();
-      join_reader_->take(late_joins_);
-      for (const auto& j : late_joins_) admit(j);
-    }
+    if (sim_) take_joins();
     foreign_.clear();
     config_reader_->take(foreign_);
     for (const auto& c : foreign_) {
@@ -480,6 +509,7 @@ class RealtimeSession {
     extras.integer("controls_received", controls_received_);
     extras.integer("controls_missed", controls_missed_);
     extras.integer("controls_rejected", rejected_);
+    extras.integer("controls_from_impostors", impostor_controls_);
     extras.raw("world_lag_ms_p95", optional_number(lag_.percentile(0.95)));
     extras.raw("world_lag_ms_max", optional_number(lag_.percentile(1.0)));
     std::string dropped_json = "[";
@@ -517,12 +547,16 @@ class RealtimeSession {
   std::unique_ptr<transport::Writer<transport::Assignment>> assignment_writer_;
   std::unique_ptr<transport::Reader<transport::JoinRequest>> join_reader_;
   std::unique_ptr<transport::Reader<Control>> control_reader_;
+  std::unique_ptr<transport::Writer<transport::Roster>> roster_writer_;
 
   std::vector<Slot> slots_;
   std::map<std::uint64_t, int> tokens_;
   std::set<std::uint64_t> refused_;
   std::vector<transport::RunConfig> foreign_;
-  std::vector<transport::JoinRequest> late_joins_;
+  transport::IdOwners owners_;
+  std::set<ParticipantKey> impostors_;  // senders already logged
+  std::vector<transport::JoinRequest> joins_;
+  std::vector<ParticipantKey> join_senders_, control_senders_;
   std::vector<Control> incoming_;
   std::map<std::uint32_t, std::vector<int>> truth_;  // body step -> true neighbour count by id
 
@@ -541,7 +575,7 @@ class RealtimeSession {
   AgeHistogram control_age_, lag_;
   double recall_sum_ = 0, tick_recall_sum_ = 0;
   std::int64_t recall_n_ = 0, tick_recall_n_ = 0;
-  std::int64_t controls_received_ = 0, controls_missed_ = 0, rejected_ = 0;
+  std::int64_t controls_received_ = 0, controls_missed_ = 0, rejected_ = 0, impostor_controls_ = 0;
   std::vector<int> dropped_;
   std::set<int> reported_bad_;
 };

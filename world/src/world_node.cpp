@@ -12,6 +12,7 @@
 #include "flocktrack/common/backoff.hpp"
 #include "flocktrack/common/initial_state.hpp"
 #include "flocktrack/io/run_recorder.hpp"
+#include "flocktrack/transport/id_owners.hpp"
 #include "flocktrack/world/agent_liveness.hpp"
 #include "flocktrack/world/control_check.hpp"
 #include "flocktrack/world/load_accounting.hpp"
@@ -25,6 +26,8 @@ using Clock = std::chrono::steady_clock;
 using std::chrono::milliseconds;
 using transport::Body;
 using transport::Control;
+using transport::Ownership;
+using transport::ParticipantKey;
 using transport::RunPhase;
 
 transport::Vec3 to_vec3(const Vec& v) { return {v.x(), v.y(), v.z()}; }
@@ -104,6 +107,7 @@ class WorldSession {
     assignment_writer_ = p_.create_writer<transport::Assignment>();
     join_reader_ = p_.create_reader<transport::JoinRequest>();
     control_reader_ = p_.create_reader<Control>();
+    roster_writer_ = p_.create_writer<transport::Roster>();
     if (options_.target_from_topic) feed_.emplace(p_, run_id_, scenario_.dimensions, scenario_.dt);
     config_writer_->write({run_id_, scenario_.text, std::string(law_name(options_.law)), n_});
     heartbeat(0, true);
@@ -111,7 +115,6 @@ class WorldSession {
 
   Outcome join_all() {
     const auto deadline = Clock::now() + options_.join_timeout;
-    std::vector<transport::JoinRequest> joins;
     while (static_cast<int>(slots_.size()) < n_) {
       if (housekeeping(0) == Outcome::Ended) return Outcome::Ended;
       if (Clock::now() >= deadline) {
@@ -121,16 +124,29 @@ class WorldSession {
         return Outcome::Ended;
       }
       p_.wait_for_data(milliseconds(100));
-      joins.clear();
-      join_reader_->take(joins);
-      for (const auto& j : joins) admit(j);
+      take_joins();
     }
     spdlog::info("world: all {} agents joined in {:.2f} s", n_, seconds_since(run_start_));
+    // Before the first body: an agent takes no neighbour state until it has this.
+    roster_writer_->write(owners_.to_roster(run_id_));
     return Outcome::Continue;
   }
 
-  void admit(const transport::JoinRequest& j) {
+  void take_joins() {
+    joins_.clear();
+    join_senders_.clear();
+    join_reader_->take(joins_, &join_senders_);
+    for (std::size_t i = 0; i < joins_.size(); ++i) admit(joins_[i], join_senders_[i]);
+  }
+
+  // The id goes to the participant that asked (its key), one id per participant.
+  void admit(const transport::JoinRequest& j, const ParticipantKey& sender) {
     if (tokens_.count(j.token)) return;
+    if (const std::string why = owners_.refusal(sender); !why.empty()) {
+      if (refused_.insert(j.token).second)
+        spdlog::warn("world: refused a join request from pid {} on {}: {}", j.pid, j.host, why);
+      return;
+    }
     if (static_cast<int>(slots_.size()) >= n_) {
       if (refused_.insert(j.token).second)
         spdlog::warn("world: refused a join request from pid {} on {}: all {} slots are taken ({} refused so far)",
@@ -139,6 +155,7 @@ class WorldSession {
     }
     const int id = static_cast<int>(slots_.size());
     tokens_[j.token] = id;
+    owners_.assign(id, sender);
     Slot slot;
     slot.token = j.token;
     slot.pid = j.pid;
@@ -302,8 +319,9 @@ class WorldSession {
     while (s.answered + s.dropped < static_cast<int>(s.agents.size())) {
       if (housekeeping(k) == Outcome::Ended) return Outcome::Ended;
       incoming.clear();
-      control_reader_->take(incoming);
-      for (const Control& c : incoming) judge(s, c, k);
+      control_senders_.clear();
+      control_reader_->take(incoming, &control_senders_);
+      for (std::size_t i = 0; i < incoming.size(); ++i) judge(s, incoming[i], control_senders_[i], k);
 
       const auto now = Clock::now();
       bool revised = false;
@@ -393,7 +411,8 @@ class WorldSession {
                  std::chrono::duration<double>(waited).count(), who, count > 8 ? ", ..." : "");
   }
 
-  void judge(StepState& s, const Control& c, int k) {
+  void judge(StepState& s, const Control& c, const ParticipantKey& sender, int k) {
+    if (owners_.check(c.id, sender) == Ownership::Impostor) return reject_impostor(c, sender);
     if (c.step != static_cast<std::uint32_t>(k)) {
       // 64-bit: a control for step 2^32 - 1 must not wrap to "the last step" (a late repeat).
       if (c.step + 1ull != static_cast<std::uint64_t>(k)) return reject(c, "a control for step " + std::to_string(c.step));
@@ -425,6 +444,16 @@ class WorldSession {
     if (reported_bad_.insert(c.id).second)
       spdlog::warn("world: rejected {} (id {}, step {}, u = [{}, {}, {}]); further ones from this id are counted only",
                    what, c.id, c.step, c.u[0], c.u[1], c.u[2]);
+  }
+
+  // A control for an id another participant holds: counted, logged once per sender.
+  void reject_impostor(const Control& c, const ParticipantKey& sender) {
+    ++rejected_;
+    ++impostor_controls_;
+    if (impostors_.insert(sender).second)
+      spdlog::warn("world: rejected a control for id {} (step {}) from participant {}, which does not hold that id; "
+                   "further ones from it are counted only",
+                   c.id, c.step, transport::key_text(sender));
   }
 
   // Drops agents whose process is gone (or, remote, silent past the deadline,
@@ -471,11 +500,7 @@ class WorldSession {
       return Outcome::Ended;
     }
     heartbeat(k, false);
-    if (sim_) {  // after the joins: later requests are refused and counted, never ignored
-      late_joins_.clear();
-      join_reader_->take(late_joins_);
-      for (const auto& j : late_joins_) admit(j);
-    }
+    if (sim_) take_joins();  // after the joins: later requests are refused and counted, never ignored
     foreign_.clear();
     config_reader_->take(foreign_);
     for (const auto& c : foreign_) {
@@ -521,6 +546,7 @@ class WorldSession {
     extras.integer("controls_exact", exact_);
     extras.integer("controls_inexact", inexact_);
     extras.integer("controls_rejected", rejected_);
+    extras.integer("controls_from_impostors", impostor_controls_);
     extras.integer("body_resends", body_resends_);
     extras.integer("join_requests_refused", static_cast<std::int64_t>(refused_.size()));
     extras.number("join_s", std::chrono::duration<double>(stepping_start_ - run_start_).count());
@@ -552,12 +578,16 @@ class WorldSession {
   std::unique_ptr<transport::Writer<transport::Assignment>> assignment_writer_;
   std::unique_ptr<transport::Reader<transport::JoinRequest>> join_reader_;
   std::unique_ptr<transport::Reader<Control>> control_reader_;
+  std::unique_ptr<transport::Writer<transport::Roster>> roster_writer_;
 
   std::vector<Slot> slots_;  // by id
   std::map<std::uint64_t, int> tokens_;
   std::set<std::uint64_t> refused_;
+  transport::IdOwners owners_;
+  std::set<ParticipantKey> impostors_;  // senders already logged
   std::vector<transport::RunConfig> foreign_;
-  std::vector<transport::JoinRequest> late_joins_;
+  std::vector<transport::JoinRequest> joins_;
+  std::vector<ParticipantKey> join_senders_, control_senders_;
 
   std::optional<Simulation> sim_;
   std::optional<io::RunRecorder> recorder_;
@@ -569,7 +599,7 @@ class WorldSession {
   HealthyStepTime step_time_;
   double first_step_s_ = 0.0;
   std::string reason_;
-  std::int64_t misses_ = 0, exact_ = 0, inexact_ = 0, rejected_ = 0, body_resends_ = 0;
+  std::int64_t misses_ = 0, exact_ = 0, inexact_ = 0, rejected_ = 0, impostor_controls_ = 0, body_resends_ = 0;
   std::vector<int> dropped_;
   std::set<int> reported_bad_;
 };

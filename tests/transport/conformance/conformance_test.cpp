@@ -211,6 +211,46 @@ TEST_P(Conformance, ReadersOfTheWritersOwnParticipantReceiveToo) {
   EXPECT_EQ(take(*b, *other, 1).size(), 1u);
 }
 
+// The identity checks (id_owners.hpp) rest on this: every sample names the
+// participant that wrote it, whichever of its writers, and a participant's
+// key is what the others see. Across a partition change too (Cyclone makes
+// a new reader then; Fast DDS may recreate the writer).
+TEST_P(Conformance, EverySampleNamesTheParticipantThatWroteIt) {
+  auto a = make("a"), b = make("b"), c = make("c");
+  const ft::ParticipantKey none{};
+  EXPECT_NE(a->key(), none);
+  EXPECT_NE(a->key(), b->key());
+  EXPECT_EQ(a->key(), a->key());
+  for_each_topic([&]<class T>() {
+    auto wa = writer<T>(*a, {"x"}), wb = writer<T>(*b, {"x"});
+    auto r = reader<T>(*c, {"x"});
+    ASSERT_TRUE(matched(*r, 2)) << name_of<T>();
+    std::vector<T> got;
+    std::vector<ft::ParticipantKey> senders;
+    // One at a time: an unkeyed topic of depth 1 keeps only the newest.
+    const auto take_until = [&](std::size_t count) {
+      eventually([&] {
+        c->wait_for_data(dds() ? 10ms : 0ms);
+        r->take(got, &senders);
+        return got.size() >= count;
+      });
+    };
+    wa->write(sample<T>(1, 1));
+    take_until(1);
+    wb->write(sample<T>(2, 2));
+    take_until(2);
+    r->set_partitions({"x", "y"});  // Cyclone makes a new reader: the senders must follow
+    wa->write(sample<T>(3, 3));
+    take_until(3);
+    ASSERT_EQ(senders.size(), got.size()) << name_of<T>();
+    ASSERT_GE(got.size(), 3u) << name_of<T>();
+    for (std::size_t i = 0; i < got.size(); ++i) {
+      const std::uint32_t seq = flocktrack::testing::key_seq(got[i]).second;
+      EXPECT_EQ(senders[i], seq == 2 ? b->key() : a->key()) << name_of<T>() << " seq " << seq;
+    }
+  });
+}
+
 TEST_P(Conformance, PartitionsFilterAndEmptyIsTheDefaultPartition) {
   auto a = make("a"), b = make("b");
   auto w = writer<ft::NeighborState>(*a, {"c1"});

@@ -29,6 +29,7 @@ void for_each_topic(F&& f) {
   f.template operator()<ft::NeighborState>();
   f.template operator()<ft::Control>();
   f.template operator()<ft::TargetSample>();
+  f.template operator()<ft::Roster>();
 }
 
 template <class T>
@@ -87,6 +88,14 @@ template <>
 inline ft::TargetSample sample(std::uint64_t key, std::uint32_t seq) {
   return {key, seq, 0.02 * seq, {double(key), double(seq), 0}, {0, 0, 0}};
 }
+template <>
+inline ft::Roster sample(std::uint64_t key, std::uint32_t seq) {
+  ft::Roster r;
+  r.run_id = key;
+  r.participants.assign(ft::kParticipantKeyBytes, 0xA5);  // one id; seq in its first 4 bytes
+  for (int b = 0; b < 4; ++b) r.participants[b] = static_cast<std::uint8_t>(seq >> (8 * b));
+  return r;
+}
 
 // (key, seq) of a sample built by sample().
 inline std::pair<std::uint64_t, std::uint32_t> key_seq(const ft::JoinRequest& m) {
@@ -109,6 +118,12 @@ inline std::pair<std::uint64_t, std::uint32_t> key_seq(const ft::Control& m) {
   return {static_cast<std::uint64_t>(m.id), m.step};
 }
 inline std::pair<std::uint64_t, std::uint32_t> key_seq(const ft::TargetSample& m) { return {m.run_id, m.step}; }
+inline std::pair<std::uint64_t, std::uint32_t> key_seq(const ft::Roster& m) {
+  std::uint32_t seq = 0;
+  for (int b = 0; b < 4 && b < static_cast<int>(m.participants.size()); ++b)
+    seq |= static_cast<std::uint32_t>(m.participants[b]) << (8 * b);
+  return {m.run_id, seq};
+}
 
 template <class T>
 std::vector<std::pair<std::uint64_t, std::uint32_t>> key_seqs(const std::vector<T>& samples) {
@@ -125,6 +140,7 @@ inline bool same(const ft::Vec3& a, const ft::Vec3& b) {
 }
 inline bool same(ft::RunPhase a, ft::RunPhase b) { return a == b; }
 inline bool same(const std::string& a, const std::string& b) { return a == b; }
+inline bool same(const std::vector<std::uint8_t>& a, const std::vector<std::uint8_t>& b) { return a == b; }
 template <class T>
   requires std::is_integral_v<T>
 bool same(T a, T b) {
@@ -181,6 +197,15 @@ inline ft::Control rich_sample() {
 template <>
 inline ft::TargetSample rich_sample() {
   return {0x0123456789ABCDEFull, 4294967295u, -0.0, {310.5, -1e-320, 45}, {-35.0 / 3, 1.7976931348623157e308, -0.0}};
+}
+template <>
+inline ft::Roster rich_sample() {
+  ft::Roster r;
+  r.run_id = 0xFFFFFFFFFFFFFFFFull;
+  // 1000 ids (an odd number of bytes past any alignment) with zeros and 0xFF among them.
+  for (int i = 0; i < 1000 * static_cast<int>(ft::kParticipantKeyBytes) + 3; ++i)
+    r.participants.push_back(static_cast<std::uint8_t>((i * 37) % 256));
+  return r;
 }
 
 }  // namespace flocktrack::testing

@@ -49,6 +49,7 @@ const dds_topic_descriptor_t& descriptor(Topic t) {
     case Topic::State: return Mapping<Topic::State>::desc();
     case Topic::Control: return Mapping<Topic::Control>::desc();
     case Topic::Target: return Mapping<Topic::Target>::desc();
+    case Topic::Roster: return Mapping<Topic::Roster>::desc();
   }
   throw std::out_of_range("cyclonedds: unknown topic " + std::to_string(static_cast<int>(t)));
 }
@@ -171,6 +172,13 @@ class CycloneParticipant final : public Participant {
   ~CycloneParticipant() override;
 
   std::string vendor() const override { return "cyclonedds"; }
+  ParticipantKey key() const override {
+    dds_guid_t guid;
+    if (const dds_return_t rc = dds_get_guid(participant_, &guid); rc < 0) fail("get the participant's GUID", rc);
+    ParticipantKey k;
+    std::copy(guid.v, guid.v + k.size(), k.begin());
+    return k;
+  }
 
   dds_entity_t handle() const { return participant_; }
   dds_entity_t topic(Topic t, const std::string& name);
@@ -297,17 +305,19 @@ class CycloneReader final : public RawReader {
   }
   ~CycloneReader() override {
     if (subscriber_ > 0) dds_delete(subscriber_);
-    if constexpr (M::has_strings)
+    if constexpr (M::has_heap)
       for (auto& c : buffer_) dds_sample_free(&c, &M::desc(), DDS_FREE_CONTENTS);
   }
 
-  std::size_t take(void* out) override {
+  std::size_t take(void* out, std::vector<ParticipantKey>* senders) override {
     auto& samples = *static_cast<std::vector<Msg>*>(out);
     std::lock_guard<std::mutex> lock(mutex_);
     std::size_t n = stash_.size();
     for (Msg& m : stash_) samples.push_back(std::move(m));
+    if (senders != nullptr) senders->insert(senders->end(), stash_senders_.begin(), stash_senders_.end());
     stash_.clear();
-    n += drain(reader_, samples);
+    stash_senders_.clear();
+    n += drain(reader_, samples, senders);
     return n;
   }
 
@@ -320,7 +330,7 @@ class CycloneReader final : public RawReader {
   void set_partitions(const Partitions& partitions) override {
     std::unique_lock<std::mutex> lock(mutex_);
     auto [subscriber, reader] = create(partitions);
-    drain(reader_, stash_);
+    drain(reader_, stash_, &stash_senders_);
     dds_delete(subscriber_);
     subscriber_ = subscriber;
     reader_ = reader;
@@ -355,7 +365,7 @@ class CycloneReader final : public RawReader {
 
   // Takes everything `reader` holds into samples we own (no loans), appends
   // the valid, not-yet-delivered ones to out; returns how many it appended.
-  std::size_t drain(dds_entity_t reader, std::vector<Msg>& out) {
+  std::size_t drain(dds_entity_t reader, std::vector<Msg>& out, std::vector<ParticipantKey>* senders) {
     std::size_t added = 0;
     std::array<void*, kBatch> ptrs;
     std::array<dds_sample_info_t, kBatch> infos;
@@ -371,6 +381,7 @@ class CycloneReader final : public RawReader {
             Msg m;
             M::from_c(buffer_[i], m);
             out.push_back(std::move(m));
+            if (senders != nullptr) senders->push_back(sender_of(reader, info.publication_handle));
             ++added;
           }
           if (ts > 0) {
@@ -378,7 +389,7 @@ class CycloneReader final : public RawReader {
             newest = std::max(newest, ts);
           }
         }
-        if constexpr (M::has_strings) {
+        if constexpr (M::has_heap) {
           dds_sample_free(&buffer_[i], &M::desc(), DDS_FREE_CONTENTS);
           buffer_[i] = typename M::C{};
         }
@@ -386,6 +397,21 @@ class CycloneReader final : public RawReader {
       if (n < kBatch) break;
     }
     return added;
+  }
+
+  // A sample names its writer by a local handle; the writer's participant
+  // comes from its discovery data, asked once per writer (the handle stays
+  // the writer's while it lives). Zero when the writer is already gone.
+  ParticipantKey sender_of(dds_entity_t reader, dds_instance_handle_t writer) {
+    if (auto it = senders_.find(writer); it != senders_.end()) return it->second;
+    ParticipantKey k{};
+    dds_builtintopic_endpoint_t* data = dds_get_matched_publication_data(reader, writer);
+    if (data == nullptr) return k;  // not cached: asked again for the writer's next sample
+    std::copy(data->participant_key.v, data->participant_key.v + k.size(), k.begin());
+    dds_builtintopic_free_endpoint(data);
+    if (senders_.size() > 4096) senders_.clear();  // writers come and go with partition switches
+    senders_.emplace(writer, k);
+    return k;
   }
 
   // True if a previous reader incarnation already delivered a sample of this
@@ -421,6 +447,8 @@ class CycloneReader final : public RawReader {
   dds_entity_t reader_ = 0;
   std::vector<typename M::C> buffer_;  // zero-initialised; strings freed after each take
   std::vector<Msg> stash_;              // taken from a replaced reader, not yet returned
+  std::vector<ParticipantKey> stash_senders_;
+  std::unordered_map<dds_instance_handle_t, ParticipantKey> senders_;  // by writer handle
   std::unordered_map<dds_instance_handle_t, dds_time_t> current_newest_;
   std::unordered_map<dds_instance_handle_t, dds_time_t> retired_newest_;
 };
@@ -475,6 +503,7 @@ std::unique_ptr<Base> make_endpoint(Topic topic, CycloneParticipant& p, const st
     case Topic::State: return std::make_unique<Endpoint<Topic::State>>(p, name, partitions);
     case Topic::Control: return std::make_unique<Endpoint<Topic::Control>>(p, name, partitions);
     case Topic::Target: return std::make_unique<Endpoint<Topic::Target>>(p, name, partitions);
+    case Topic::Roster: return std::make_unique<Endpoint<Topic::Roster>>(p, name, partitions);
   }
   throw std::out_of_range("cyclonedds: unknown topic " + std::to_string(static_cast<int>(topic)));
 }

@@ -22,6 +22,7 @@
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cstdlib>
 #include <map>
@@ -188,6 +189,12 @@ class FastParticipant final : public Participant {
   ~FastParticipant() override { core_->attach(nullptr); }
 
   std::string vendor() const override { return "fastdds"; }
+  ParticipantKey key() const override {
+    ParticipantKey k;
+    const auto& prefix = core_->dp()->guid().guidPrefix.value;
+    std::copy(std::begin(prefix), std::end(prefix), k.begin());
+    return k;
+  }
   void data_arrived() { notify_data(); }
   void discovery_event() { notify_discovery_event(); }
 
@@ -292,17 +299,19 @@ class FastReader final : public RawReader, private dds::DataReaderListener {
   }
   ~FastReader() override { destroy(); }
 
-  std::size_t take(void* out) override {
+  std::size_t take(void* out, std::vector<ParticipantKey>* senders) override {
     auto& vec = *static_cast<std::vector<typename B::Msg>*>(out);
     std::size_t n = stash_.size();
     for (auto& m : stash_) vec.push_back(std::move(m));
+    if (senders != nullptr) senders->insert(senders->end(), stash_senders_.begin(), stash_senders_.end());
     stash_.clear();
-    return n + take_into(vec);
+    stash_senders_.clear();
+    return n + take_into(vec, senders);
   }
 
   void set_partitions(const Partitions& partitions) override {
     if (core_->tuning().recreate) {
-      take_into(stash_);  // what arrived stays for the next take()
+      take_into(stash_, &stash_senders_);  // what arrived stays for the next take()
       destroy();
       create(partitions);
       return;
@@ -316,16 +325,24 @@ class FastReader final : public RawReader, private dds::DataReaderListener {
   int matched_writers() const override { return matched_.load(std::memory_order_relaxed); }
 
  private:
-  std::size_t take_into(std::vector<typename B::Msg>& vec) {
+  std::size_t take_into(std::vector<typename B::Msg>& vec, std::vector<ParticipantKey>* senders) {
     std::size_t n = 0;
     dds::SampleInfo info;
     while (reader_->take_next_sample(&buffer_, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;  // dispose / unregister notifications
       vec.emplace_back();
       from_dds(buffer_, vec.back());
+      if (senders != nullptr) senders->push_back(sender_of(info));
       ++n;
     }
     return n;
+  }
+  // The writer's GUID is the publication handle; its prefix names the participant.
+  static ParticipantKey sender_of(const dds::SampleInfo& info) {
+    const rtps::GUID_t writer = rtps::iHandle2GUID(info.publication_handle);
+    ParticipantKey k;
+    std::copy(std::begin(writer.guidPrefix.value), std::end(writer.guidPrefix.value), k.begin());
+    return k;
   }
   void create(const Partitions& partitions) {
     matched_.store(0, std::memory_order_relaxed);
@@ -363,6 +380,7 @@ class FastReader final : public RawReader, private dds::DataReaderListener {
   dds::DataReader* reader_ = nullptr;
   typename B::Dds buffer_;
   std::vector<typename B::Msg> stash_;  // taken before a recreation, not yet handed out
+  std::vector<ParticipantKey> stash_senders_;
   std::atomic<int> matched_{0};
 };
 
@@ -378,6 +396,7 @@ std::unique_ptr<Base> make_endpoint(Topic topic, const std::shared_ptr<Core>& co
     case Topic::State: return std::make_unique<E<Topic::State>>(core, name, partitions);
     case Topic::Control: return std::make_unique<E<Topic::Control>>(core, name, partitions);
     case Topic::Target: return std::make_unique<E<Topic::Target>>(core, name, partitions);
+    case Topic::Roster: return std::make_unique<E<Topic::Roster>>(core, name, partitions);
   }
   throw std::invalid_argument("fastdds: unknown topic " + std::to_string(static_cast<int>(topic)));
 }

@@ -32,6 +32,7 @@ FLOCKTRACK_BIND(Body, Body, Body)
 FLOCKTRACK_BIND(State, NeighborState, NeighborState)
 FLOCKTRACK_BIND(Control, Control, Control)
 FLOCKTRACK_BIND(Target, TargetSample, TargetSample)
+FLOCKTRACK_BIND(Roster, Roster, Roster)
 #undef FLOCKTRACK_BIND
 
 // ---- neutral <-> generated, from the one field list (message_fields.hpp) ------

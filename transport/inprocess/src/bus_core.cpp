@@ -78,6 +78,12 @@ void BusCore::discovery_event(std::uint64_t participant) const {
   if (it != participants_.end()) it->second.participant->discovery_event();
 }
 
+transport::ParticipantKey participant_key(std::uint64_t participant) {
+  transport::ParticipantKey k{'i', 'n', 'p', 'r'};  // never all zero
+  for (int b = 0; b < 8; ++b) k[4 + b] = static_cast<std::uint8_t>(participant >> (8 * (7 - b)));
+  return k;
+}
+
 std::string BusCore::participant_name(std::uint64_t participant) const {
   auto it = participants_.find(participant);
   return it != participants_.end() ? it->second.name : "(destroyed)";
@@ -269,7 +275,7 @@ bool BusCore::deliver(std::uint64_t writer_id, const Writer& w, Reader& r, const
   }
   next = s.index + 1;
   std::deque<Received>& kept = r.inbox[s.key];
-  kept.push_back({next_arrival_++, s.data});
+  kept.push_back({next_arrival_++, s.data, w.participant});
   if (kept.size() > static_cast<std::size_t>(r.qos.depth)) kept.pop_front();  // keep-last, per instance
   ++stats_.samples_delivered;
   return true;
@@ -285,7 +291,7 @@ bool BusCore::lost(const Writer& w, const Reader& r, const Sample& s) {
   return loss_.drop_probability > 0.0 && std::bernoulli_distribution(loss_.drop_probability)(random_);
 }
 
-std::size_t BusCore::take(std::uint64_t reader_id, void* out) {
+std::size_t BusCore::take(std::uint64_t reader_id, void* out, std::vector<transport::ParticipantKey>* senders) {
   std::lock_guard<std::mutex> lock(mutex_);
   Reader& r = reader(reader_id, "take");
   std::vector<const Received*> arrived;
@@ -293,7 +299,10 @@ std::size_t BusCore::take(std::uint64_t reader_id, void* out) {
     for (const Received& s : samples) arrived.push_back(&s);
   std::sort(arrived.begin(), arrived.end(),
             [](const Received* a, const Received* b) { return a->arrival < b->arrival; });
-  for (const Received* s : arrived) r.type->append(s->data.get(), out);
+  for (const Received* s : arrived) {
+    r.type->append(s->data.get(), out);
+    if (senders != nullptr) senders->push_back(participant_key(s->sender));
+  }
   for (auto& [key, samples] : r.inbox) samples.clear();  // keeps the instances' storage for the next step
   return arrived.size();
 }

@@ -23,6 +23,9 @@ class InProcessParticipant;
 
 namespace flocktrack::inprocess::detail {
 
+// Participant ids are never reused, so the id makes a key of its own.
+transport::ParticipantKey participant_key(std::uint64_t participant);
+
 class BusCore {
  public:
   explicit BusCore(LossModel loss);
@@ -42,7 +45,7 @@ class BusCore {
 
   // These throw std::logic_error for an endpoint whose participant is gone.
   void write(std::uint64_t writer, const void* sample);
-  std::size_t take(std::uint64_t reader, void* out);
+  std::size_t take(std::uint64_t reader, void* out, std::vector<transport::ParticipantKey>* senders);
   void set_writer_partitions(std::uint64_t writer, const transport::Partitions& partitions);
   void set_reader_partitions(std::uint64_t reader, const transport::Partitions& partitions);
   int matched_readers(std::uint64_t writer) const;
@@ -62,6 +65,7 @@ class BusCore {
   struct Received {
     std::uint64_t arrival = 0;  // bus-wide order of delivery, the order take() returns
     std::shared_ptr<const void> data;
+    std::uint64_t sender = 0;  // the writer's participant
   };
   struct Endpoint {
     std::uint64_t participant = 0;

@@ -27,7 +27,9 @@ class BusReader final : public transport::RawReader {
  public:
   BusReader(std::shared_ptr<BusCore> core, std::uint64_t id) : core_(std::move(core)), id_(id) {}
   ~BusReader() override { core_->remove_reader(id_); }
-  std::size_t take(void* out) override { return core_->take(id_, out); }
+  std::size_t take(void* out, std::vector<transport::ParticipantKey>* senders) override {
+    return core_->take(id_, out, senders);
+  }
   void set_partitions(const transport::Partitions& partitions) override {
     core_->set_reader_partitions(id_, partitions);
   }
@@ -44,6 +46,8 @@ InProcessParticipant::InProcessParticipant(Bus& bus, std::string name)
     : core_(bus.core_), name_(std::move(name)), id_(core_->add_participant(this, name_)) {}
 
 InProcessParticipant::~InProcessParticipant() { core_->remove_participant(id_); }
+
+transport::ParticipantKey InProcessParticipant::key() const { return detail::participant_key(id_); }
 
 std::unique_ptr<transport::RawWriter> InProcessParticipant::make_writer(transport::Topic topic,
                                                                         const std::string& name,

@@ -12,7 +12,7 @@ namespace {
 
 using namespace transport;
 
-// The @key fields of idl/flocktrack.idl. RunConfig, RunStatus and TargetSample have none.
+// The @key fields of idl/flocktrack.idl. RunConfig, RunStatus, TargetSample and Roster have none.
 std::uint64_t instance_key(const JoinRequest& m) { return m.token; }
 std::uint64_t instance_key(const Assignment& m) { return m.token; }
 std::uint64_t instance_key(const Body& m) { return static_cast<std::uint32_t>(m.id); }
@@ -39,7 +39,7 @@ std::array<SampleType, kTopicCount> table() {
   return types;
 }
 const std::array<SampleType, kTopicCount> kTypes =
-    table<JoinRequest, Assignment, RunConfig, RunStatus, Body, NeighborState, Control, TargetSample>();
+    table<JoinRequest, Assignment, RunConfig, RunStatus, Body, NeighborState, Control, TargetSample, Roster>();
 
 }  // namespace
 

@@ -15,6 +15,7 @@
 #define FLOCKTRACK_JOIN_REQUEST_FIELDS(X) X(token) X(pid) X(host)
 #define FLOCKTRACK_ASSIGNMENT_FIELDS(X) X(token) X(id)
 #define FLOCKTRACK_RUN_CONFIG_FIELDS(X) X(run_id) X(scenario_text) X(law) X(agents)
+#define FLOCKTRACK_ROSTER_FIELDS(X) X(run_id) X(participants)
 #define FLOCKTRACK_RUN_STATUS_FIELDS(X) X(run_id) X(phase) X(step) X(reason)
 #define FLOCKTRACK_BODY_FIELDS(X) \
   X(id) X(step) X(t) X(q) X(p) X(target_q) X(target_p) X(expected_neighbours) X(alive) X(cell_origin)
@@ -30,6 +31,7 @@
   M(Assignment, FLOCKTRACK_ASSIGNMENT_FIELDS)          \
   M(RunConfig, FLOCKTRACK_RUN_CONFIG_FIELDS)           \
   M(RunStatus, FLOCKTRACK_RUN_STATUS_FIELDS)           \
+  M(Roster, FLOCKTRACK_ROSTER_FIELDS)                  \
   M(Body, FLOCKTRACK_BODY_FIELDS)                      \
   M(NeighborState, FLOCKTRACK_NEIGHBOR_STATE_FIELDS)   \
   M(StepLoad, FLOCKTRACK_STEP_LOAD_FIELDS)             \

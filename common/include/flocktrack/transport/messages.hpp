@@ -6,10 +6,19 @@
 #include <array>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace flocktrack::transport {
 
 using Vec3 = std::array<double, 3>;
+
+// Who sent a sample: the sending participant's RTPS GUID prefix. Every DDS
+// vendor puts it in the GUID of each of a participant's writers, so the
+// world and the agents can tell which participant wrote a sample, whatever
+// id the sample claims (the in-process backend gives each participant one
+// of its own). All zero: not known.
+inline constexpr std::size_t kParticipantKeyBytes = 12;
+using ParticipantKey = std::array<std::uint8_t, kParticipantKeyBytes>;
 
 // agent -> world: "I exist, give me an id". token is random per agent process.
 struct JoinRequest {
@@ -32,6 +41,15 @@ struct RunConfig {
   std::string scenario_text;
   std::string law;
   std::int32_t agents = 0;
+};
+
+// world -> agents: which participant the world gave each id (the one whose
+// join request it answered), so that an agent takes id j's state only from
+// that participant. participants holds kParticipantKeyBytes per id, id j at
+// [j * 12, j * 12 + 12); a key of zeros is an id not (yet) given.
+struct Roster {
+  std::uint64_t run_id = 0;
+  std::vector<std::uint8_t> participants;
 };
 
 enum class RunPhase : std::uint8_t { Running = 0, Done = 1, Aborted = 2 };

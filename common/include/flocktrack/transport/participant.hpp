@@ -48,8 +48,10 @@ class RawWriter {
 class RawReader {
  public:
   virtual ~RawReader() = default;
-  // Appends every sample received since the last call to *out; returns how many.
-  virtual std::size_t take(void* out) = 0;
+  // Appends every sample received since the last call to *out; returns how
+  // many. When `senders` is not null, appends each sample's sender to it too,
+  // in the same order (a zero key where the backend cannot tell).
+  virtual std::size_t take(void* out, std::vector<ParticipantKey>* senders) = 0;
   virtual void set_partitions(const Partitions& partitions) = 0;
   virtual int matched_writers() const = 0;
 };
@@ -84,10 +86,11 @@ class Reader {
  public:
   Reader(std::unique_ptr<RawReader> raw, Counters& counters)
       : raw_(std::move(raw)), counters_(counters) {}
-  // Appends the new samples to out; returns how many were appended.
-  std::size_t take(std::vector<T>& out) {
+  // Appends the new samples to out (and, if given, who sent each to
+  // senders); returns how many were appended.
+  std::size_t take(std::vector<T>& out, std::vector<ParticipantKey>* senders = nullptr) {
     const std::size_t before = out.size();
-    const std::size_t n = raw_->take(&out);
+    const std::size_t n = raw_->take(&out, senders);
     for (std::size_t i = before; i < out.size(); ++i)
       counters_.add_received(TopicTraits<T>::id, serialized_size(out[i]));
     return n;
@@ -161,6 +164,8 @@ class Participant {
   Counters& counters() { return counters_; }
   const Counters& counters() const { return counters_; }
   virtual std::string vendor() const = 0;
+  // This participant's key: what readers elsewhere see as the sender of its samples.
+  virtual ParticipantKey key() const = 0;
 
  protected:
   Participant() = default;

@@ -18,5 +18,6 @@ std::uint64_t serialized_size(const Body& m);
 std::uint64_t serialized_size(const NeighborState& m);
 std::uint64_t serialized_size(const Control& m);
 std::uint64_t serialized_size(const TargetSample& m);
+std::uint64_t serialized_size(const Roster& m);
 
 }  // namespace flocktrack::transport

@@ -11,8 +11,8 @@
 
 namespace flocktrack::transport {
 
-enum class Topic : std::uint8_t { Join, Assignment, Config, Status, Body, State, Control, Target };
-inline constexpr int kTopicCount = 8;
+enum class Topic : std::uint8_t { Join, Assignment, Config, Status, Body, State, Control, Target, Roster };
+inline constexpr int kTopicCount = 9;
 
 struct TopicQos {
   bool reliable = true;
@@ -58,6 +58,9 @@ FLOCKTRACK_TOPIC(Control,       Control,    "ft_control",    false, false,  4,  
 // history of 64 holds every sample the world has not taken yet, also for a
 // world reader that matched after the write.
 FLOCKTRACK_TOPIC(TargetSample,  Target,     "ft_target",     true,  true,   64,   false)
+// Written once when the flock is complete (lock-step) or as agents join (real
+// time); an agent that matches late still gets the newest.
+FLOCKTRACK_TOPIC(Roster,        Roster,     "ft_roster",     true,  true,   1,    false)
 #undef FLOCKTRACK_TOPIC
 
 std::string_view topic_name(Topic topic);

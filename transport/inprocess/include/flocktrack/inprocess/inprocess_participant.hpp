@@ -36,6 +36,7 @@ class InProcessParticipant final : public transport::Participant {
   ~InProcessParticipant() override;
 
   std::string vendor() const override { return "inprocess"; }
+  transport::ParticipantKey key() const override;
   const std::string& name() const { return name_; }
 
  protected:
