@@ -470,7 +470,7 @@ class Session {
   std::optional<NeighbourInbox> inbox_;
 
   transport::RunConfig config_;
-  io::Scenario scenario_;
+  RunModel scenario_;
   Law law_ = Law::MultiCom;
   FlockModel model_;
   bool everyone_ = false;

@@ -352,7 +352,7 @@ class RealtimeSession {
   std::optional<FreshStates> fresh_;
 
   transport::RunConfig config_;
-  io::Scenario scenario_;
+  RunModel scenario_;
   Law law_ = Law::MultiCom;
   FlockModel model_;
   bool everyone_ = false;

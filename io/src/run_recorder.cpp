@@ -43,7 +43,7 @@ void add_vector(google::protobuf::RepeatedField<double>* out, const Vec& v, int 
   for (int d = 0; d < dims; ++d) out->Add(v[d]);
 }
 
-std::string obstacles_json(const Scenario& s) {
+std::string obstacles_json(const RunModel& s) {
   std::string out = "[";
   for (std::size_t i = 0; i < s.obstacles.size(); ++i) {
     const Obstacle& o = s.obstacles[i];
@@ -58,7 +58,7 @@ std::string obstacles_json(const Scenario& s) {
 
 }  // namespace
 
-JsonObject run_description(const Scenario& scenario, const std::string& law, const std::string& source,
+JsonObject run_description(const RunModel& scenario, const std::string& law, const std::string& source,
                            const std::string& dds) {
   JsonObject j;
   j.string("scenario", scenario.name).string("law", law).string("source", source);
@@ -73,7 +73,7 @@ JsonObject run_description(const Scenario& scenario, const std::string& law, con
   return j;
 }
 
-RunRecorder::RunRecorder(const std::filesystem::path& dir, const Scenario& scenario, Law law, RecorderOptions options)
+RunRecorder::RunRecorder(const std::filesystem::path& dir, const RunModel& scenario, Law law, RecorderOptions options)
     : dir_(dir),
       scenario_(scenario),
       law_(law),

@@ -11,6 +11,7 @@
 
 #include "flocktrack/common/run_model.hpp"
 #include "flocktrack/io/run_recorder.hpp"
+#include "flocktrack/io/scenario.hpp"
 #include "record.pb.h"
 #include "record_reader.hpp"
 #include "test_files.hpp"

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "flocktrack/common/run_model.hpp"
+#include "flocktrack/io/scenario.hpp"
 #include "flocktrack/io/state_csv.hpp"
 #include "record_reader.hpp"
 #include "test_files.hpp"

@@ -5,7 +5,7 @@
 
 namespace flocktrack::runtime_test {
 
-InProcessRun::InProcessRun(const io::Scenario& scenario, world::WorldOptions world, agent::AgentOptions agent,
+InProcessRun::InProcessRun(const RunModel& scenario, world::WorldOptions world, agent::AgentOptions agent,
                            inprocess::LossModel loss, std::chrono::seconds watchdog)
     : scenario_(scenario), world_options_(std::move(world)), agent_options_(agent), bus_(std::move(loss)) {
   watchdog_ = std::thread([this, watchdog] { watch(watchdog); });

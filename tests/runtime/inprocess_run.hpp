@@ -15,8 +15,8 @@
 #include <vector>
 
 #include "flocktrack/agent/agent_node.hpp"
+#include "flocktrack/common/run_model.hpp"
 #include "flocktrack/inprocess/bus.hpp"
-#include "flocktrack/io/scenario.hpp"
 #include "flocktrack/transport/participant.hpp"
 #include "flocktrack/world/world_node.hpp"
 
@@ -24,8 +24,8 @@ namespace flocktrack::runtime_test {
 
 class InProcessRun {
  public:
-  // `scenario` must outlive the run (the world holds it by reference).
-  InProcessRun(const io::Scenario& scenario, world::WorldOptions world, agent::AgentOptions agent,
+  // Keeps a copy of `scenario`: the caller's may go before the run ends.
+  InProcessRun(const RunModel& scenario, world::WorldOptions world, agent::AgentOptions agent,
                inprocess::LossModel loss = {}, std::chrono::seconds watchdog = std::chrono::seconds(60));
   ~InProcessRun();  // stops and joins whatever still runs
   InProcessRun(const InProcessRun&) = delete;
@@ -70,7 +70,7 @@ class InProcessRun {
   void record_error(const std::string& what);
   static void join(Node& node);
 
-  const io::Scenario& scenario_;
+  const RunModel scenario_;
   world::WorldOptions world_options_;
   agent::AgentOptions agent_options_;
   inprocess::Bus bus_;

@@ -15,6 +15,7 @@
 #include <string>
 
 #include "flocktrack/common/initial_state.hpp"
+#include "flocktrack/io/scenario.hpp"
 #include "flocktrack/world/simulation.hpp"
 #include "inprocess_run.hpp"
 #include "log_capture.hpp"
@@ -34,8 +35,8 @@ using transport::Topic;
 
 constexpr int kAgents = 30;
 
-io::Scenario sine(int agents, int steps) {
-  io::Scenario s = io::load_scenario_file(scenario_path("sine"));
+RunModel sine(int agents, int steps) {
+  RunModel s = io::load_scenario_file(scenario_path("sine"));
   s.agents = agents;
   s.steps = steps;
   return s;
@@ -57,7 +58,7 @@ double cpu_seconds() {
 }
 
 // The id with the most α-neighbours at step 0: it waits on others every step.
-int busiest_agent(const io::Scenario& s, Law law) {
+int busiest_agent(const RunModel& s, Law law) {
   const world::Simulation sim(s, law, random_initial_state(s.agents, s.dimensions, s.seed, s.box_lo, s.box_hi));
   int best = 0;
   for (int i = 1; i < s.agents; ++i)
@@ -92,7 +93,7 @@ void expect_complete_without_misses(const fs::path& run, int agents) {
 // write_sim_reference is the loop of `flocktrack sim`: the same files, byte for byte.
 TEST(Reference, IsWhatFlocktrackSimWrites) {
   const fs::path dir = scratch_dir();
-  const io::Scenario s = sine(kAgents, 300);
+  const RunModel s = sine(kAgents, 300);
   write_sim_reference(s, Law::MultiCom, dir / "reference");
   const std::string cmd = std::string(FLOCKTRACK_BIN) + " sim --scenario " + scenario_path("sine").string() +
                           " --law multi --agents 30 --steps 300 --out " + (dir / "cli").string() + " > /dev/null";
@@ -115,7 +116,7 @@ class BitIdentical : public ::testing::TestWithParam<LawRun> {};
 TEST_P(BitIdentical, ThirtyAgentThreadsEqualFlocktrackSim) {
   LogCapture log;
   const fs::path dir = scratch_dir();
-  const io::Scenario s = sine(kAgents, GetParam().steps);
+  const RunModel s = sine(kAgents, GetParam().steps);
   write_sim_reference(s, GetParam().law, dir / "sim");
 
   const double cpu0 = cpu_seconds();
@@ -150,7 +151,7 @@ INSTANTIATE_TEST_SUITE_P(Laws, BitIdentical,
 // request between repairs.
 TEST(EdgeCases, LateJoinerIsWaitedForAndAnExtraOneIsRefused) {
   const fs::path dir = scratch_dir();
-  const io::Scenario s = sine(kAgents, 100);
+  const RunModel s = sine(kAgents, 100);
   write_sim_reference(s, Law::MultiCom, dir / "sim");
 
   std::atomic<bool> hold{true};
@@ -203,7 +204,7 @@ TEST(EdgeCases, LateJoinerIsWaitedForAndAnExtraOneIsRefused) {
 constexpr int kStopSteps = 60;
 constexpr std::uint64_t kLastBody = 4;  // the victim gets the world's bodies 0..4
 
-void stop_agent_mid_run(const io::Scenario& s, int victim) {
+void stop_agent_mid_run(const RunModel& s, int victim) {
   LogCapture log;
   const fs::path dir = scratch_dir();
   std::string subtopic = "a";
@@ -249,7 +250,7 @@ void stop_agent_mid_run(const io::Scenario& s, int victim) {
 
 // An agent without α-neighbours around the stop (steps 0..10): nobody waits
 // for its state, so where exactly it stops changes no other control.
-int isolated_agent(const io::Scenario& s) {
+int isolated_agent(const RunModel& s) {
   world::Simulation sim(s, Law::MultiCom, random_initial_state(s.agents, s.dimensions, s.seed, s.box_lo, s.box_hi));
   std::vector<bool> isolated(static_cast<std::size_t>(s.agents), true);
   for (int k = 0; k <= 10; ++k, sim.step())
@@ -262,7 +263,7 @@ int isolated_agent(const io::Scenario& s) {
 }
 
 TEST(EdgeCases, AgentStoppedMidRunIsDroppedAndTheRunCompletes) {
-  const io::Scenario s = sine(kAgents, kStopSteps);
+  const RunModel s = sine(kAgents, kStopSteps);
   stop_agent_mid_run(s, isolated_agent(s));
 }
 
@@ -272,7 +273,7 @@ TEST(EdgeCases, AgentStoppedMidRunIsDroppedAndTheRunCompletes) {
 // drop_the_dead() dropped the victim and its 3 neighbours in one pass).
 // Local agents were always safe (the world watches their processes).
 TEST(EdgeCases, StoppedAgentsNeighboursAreNotDropped) {
-  const io::Scenario s = sine(kAgents, kStopSteps);
+  const RunModel s = sine(kAgents, kStopSteps);
   stop_agent_mid_run(s, busiest_agent(s, Law::MultiCom));
 }
 
@@ -282,7 +283,7 @@ TEST(EdgeCases, StoppedAgentsNeighboursAreNotDropped) {
 TEST(EdgeCases, LostSamplesCostTimeNeverCorrectness) {
   LogCapture log;
   const fs::path dir = scratch_dir();
-  const io::Scenario s = sine(kAgents, 60);
+  const RunModel s = sine(kAgents, 60);
   write_sim_reference(s, Law::MultiCom, dir / "sim");
 
   LossModel loss;
@@ -326,7 +327,7 @@ class Renewal : public ::testing::TestWithParam<Blackout> {};
 
 TEST_P(Renewal, RenewedReadersEndABlackout) {
   const fs::path dir = scratch_dir();
-  const io::Scenario s = sine(kAgents, 30);
+  const RunModel s = sine(kAgents, 30);
   write_sim_reference(s, Law::MultiCom, dir / "sim");
   const int target = busiest_agent(s, Law::MultiCom);
   const std::string body_topic = transport::dds_topic_name(Topic::Body, "a" + std::to_string(target));

@@ -8,6 +8,7 @@
 
 #include "flocktrack/common/initial_state.hpp"
 #include "flocktrack/io/run_recorder.hpp"
+#include "flocktrack/target/motion.hpp"
 #include "flocktrack/world/simulation.hpp"
 #include "record.pb.h"
 
@@ -23,7 +24,7 @@ std::string read_all(const std::filesystem::path& path) {
 
 }  // namespace
 
-void write_sim_reference(const io::Scenario& scenario, Law law, const std::filesystem::path& out,
+void write_sim_reference(const RunModel& scenario, Law law, const std::filesystem::path& out,
                          std::optional<Removal> removal) {
   io::RecorderOptions options;
   options.source = "sim";

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "flocktrack/common/params.hpp"
-#include "flocktrack/io/scenario.hpp"
+#include "flocktrack/common/run_model.hpp"
 
 namespace flocktrack::runtime_test {
 
@@ -25,7 +25,7 @@ struct Removal {
 // writes to `out` (the loop of tools/flocktrack/sim_command.cpp, in this
 // process), with `removal`'s agent taken out of the flock before its step
 // as the world takes out a dropped agent.
-void write_sim_reference(const io::Scenario& scenario, Law law, const std::filesystem::path& out,
+void write_sim_reference(const RunModel& scenario, Law law, const std::filesystem::path& out,
                          std::optional<Removal> removal = std::nullopt);
 
 // Success when both files exist and are equal byte for byte; otherwise says

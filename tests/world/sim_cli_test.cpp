@@ -10,6 +10,7 @@
 
 #include "flocktrack/common/initial_state.hpp"
 #include "flocktrack/common/run_model.hpp"
+#include "flocktrack/io/scenario.hpp"
 #include "flocktrack/io/state_csv.hpp"
 #include "flocktrack/world/simulation.hpp"
 #include "record_reader.hpp"

@@ -16,6 +16,8 @@
 
 #include "flocktrack/common/initial_state.hpp"
 #include "flocktrack/common/run_model.hpp"
+#include "flocktrack/io/scenario.hpp"
+#include "flocktrack/target/motion.hpp"
 #include "flocktrack/world/simulation.hpp"
 #include "test_files.hpp"
 

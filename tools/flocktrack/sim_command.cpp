@@ -9,6 +9,7 @@
 #include "flocktrack/common/run_model.hpp"
 #include "flocktrack/io/cli.hpp"
 #include "flocktrack/io/run_recorder.hpp"
+#include "flocktrack/io/scenario.hpp"
 #include "flocktrack/io/state_csv.hpp"
 #include "flocktrack/world/simulation.hpp"
 #include "progress.hpp"

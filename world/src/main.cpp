@@ -12,6 +12,7 @@
 #include <string>
 
 #include "flocktrack/io/cli.hpp"
+#include "flocktrack/io/scenario.hpp"
 #include "flocktrack/io/state_csv.hpp"
 #include "flocktrack/io/stop_signal.hpp"
 #include "flocktrack/transport/backend.hpp"
@@ -24,7 +25,7 @@ namespace {
 
 // What one flocktrack-world runs, every option checked.
 struct WorldRun {
-  io::Scenario scenario;
+  RunModel scenario;
   world::WorldOptions options;
   world::RealtimeWorldOptions realtime;
   bool realtime_mode = false;
@@ -87,7 +88,7 @@ Law read_law(const io::CommandLine& cl) {
 }
 
 // --agents, --steps and --initial applied to the scenario (and the initial state).
-void size_the_run(const io::CommandLine& cl, io::Scenario& scenario, world::WorldOptions& options) {
+void size_the_run(const io::CommandLine& cl, RunModel& scenario, world::WorldOptions& options) {
   if (auto n = cl.get_int_optional("agents", 1, 10000)) scenario.agents = static_cast<int>(*n);
   if (auto k = cl.get_int_optional("steps", 1, scenario.steps)) scenario.steps = static_cast<int>(*k);
   if (auto initial = cl.get_optional("initial")) {

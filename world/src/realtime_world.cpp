@@ -107,7 +107,7 @@ class ShiftedMotion final : public target::Motion {
 
 class RealtimeSession {
  public:
-  RealtimeSession(transport::Participant& p, const io::Scenario& scenario, const WorldOptions& options,
+  RealtimeSession(transport::Participant& p, const RunModel& scenario, const WorldOptions& options,
                   const RealtimeWorldOptions& rt, const std::atomic<bool>& stop)
       : p_(p), scenario_(scenario), options_(options), rt_(rt), stop_(stop), n_(scenario.agents),
         body_every_(body_every_steps(rt.control_hz, scenario.dt)),
@@ -222,10 +222,10 @@ class RealtimeSession {
     std::vector<AgentState> flock(sim_->agents().begin(), sim_->agents().end());
     const AgentState joiner = rear_join_state(flock, sim_->target_now(), scenario_.params.d, id, late_batch_index(k));
     flock.push_back(joiner);
-    auto shifted = std::make_unique<io::Scenario>(scenario_);
-    shifted->target = std::make_shared<ShiftedMotion>(scenario_.target, k * scenario_.dt);
+    RunModel shifted = scenario_;  // the Simulation keeps its own copy
+    shifted.target = std::make_shared<ShiftedMotion>(scenario_.target, k * scenario_.dt);
     try {
-      Simulation rebuilt(*shifted, options_.law, flock);
+      Simulation rebuilt(shifted, options_.law, flock);
       sim_.reset();
       sim_.emplace(std::move(rebuilt));
     } catch (const std::exception& e) {
@@ -233,7 +233,6 @@ class RealtimeSession {
       return false;
     }
     first_step_ = k;
-    scenarios_.push_back(std::move(shifted));
     slots_[id].last_control = Clock::now();
     slots_[id].joined_at = k;
     joined_late_.push_back(id);
@@ -533,7 +532,7 @@ class RealtimeSession {
   }
 
   transport::Participant& p_;
-  const io::Scenario& scenario_;
+  const RunModel scenario_;
   const WorldOptions& options_;
   const RealtimeWorldOptions& rt_;
   const std::atomic<bool>& stop_;
@@ -561,8 +560,7 @@ class RealtimeSession {
   std::map<std::uint32_t, std::vector<int>> truth_;  // body step -> true neighbour count by id
 
   std::optional<Simulation> sim_;
-  std::vector<std::unique_ptr<io::Scenario>> scenarios_;  // the rebuilt Simulations' (shifted targets)
-  int first_step_ = 0;                                    // the run's step at sim_'s step 0
+  int first_step_ = 0;  // the run's step at sim_'s step 0
   int batch_step_ = -1, batch_count_ = 0;
   std::vector<int> joined_late_;
   std::optional<io::RunRecorder> recorder_;
@@ -582,7 +580,7 @@ class RealtimeSession {
 
 }  // namespace
 
-int run_realtime_world(transport::Participant& participant, const io::Scenario& scenario, const WorldOptions& options,
+int run_realtime_world(transport::Participant& participant, const RunModel& scenario, const WorldOptions& options,
                        const RealtimeWorldOptions& realtime, const std::atomic<bool>& stop) {
   return RealtimeSession(participant, scenario, options, realtime, stop).run();
 }

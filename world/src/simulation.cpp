@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "flocktrack/target/motion.hpp"
+
 namespace flocktrack::world {
 
 namespace {
@@ -32,7 +34,7 @@ std::string out_of_bound(const Vec& v, const Bound& bound, int id, int step) {
 
 }  // namespace
 
-Simulation::Simulation(const io::Scenario& scenario, Law law, std::vector<AgentState> initial)
+Simulation::Simulation(const RunModel& scenario, Law law, std::vector<AgentState> initial)
     : scenario_(scenario), model_(scenario.model(law)), agents_(std::move(initial)) {
   if (!scenario_.target) throw std::invalid_argument("Simulation needs a scenario with its target loaded");
   for (std::size_t i = 0; i < agents_.size(); ++i)

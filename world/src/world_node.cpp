@@ -12,6 +12,7 @@
 #include "flocktrack/common/backoff.hpp"
 #include "flocktrack/common/initial_state.hpp"
 #include "flocktrack/io/run_recorder.hpp"
+#include "flocktrack/target/motion.hpp"
 #include "flocktrack/transport/id_owners.hpp"
 #include "flocktrack/world/agent_liveness.hpp"
 #include "flocktrack/world/control_check.hpp"
@@ -75,7 +76,7 @@ enum class Outcome { Continue, Ended };
 
 class WorldSession {
  public:
-  WorldSession(transport::Participant& p, const io::Scenario& scenario, const WorldOptions& options,
+  WorldSession(transport::Participant& p, const RunModel& scenario, const WorldOptions& options,
                const std::atomic<bool>& stop)
       : p_(p), scenario_(scenario), options_(options), stop_(stop), n_(scenario.agents),
         run_id_(std::random_device{}() | (static_cast<std::uint64_t>(std::random_device{}()) << 32)) {}
@@ -566,7 +567,7 @@ class WorldSession {
   }
 
   transport::Participant& p_;
-  const io::Scenario& scenario_;
+  const RunModel scenario_;
   const WorldOptions& options_;
   const std::atomic<bool>& stop_;
   const int n_;
@@ -606,7 +607,7 @@ class WorldSession {
 
 }  // namespace
 
-WorldNode::WorldNode(transport::Participant& participant, const io::Scenario& scenario, WorldOptions options)
+WorldNode::WorldNode(transport::Participant& participant, const RunModel& scenario, WorldOptions options)
     : participant_(participant), scenario_(scenario), options_(std::move(options)) {}
 
 int WorldNode::run(const std::atomic<bool>& stop) { return WorldSession(participant_, scenario_, options_, stop).run(); }

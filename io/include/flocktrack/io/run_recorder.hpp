@@ -17,9 +17,9 @@
 #include <vector>
 
 #include "flocktrack/common/flock_metrics.hpp"
+#include "flocktrack/common/run_model.hpp"
 #include "flocktrack/io/append_file.hpp"
 #include "flocktrack/io/json.hpp"
-#include "flocktrack/io/scenario.hpp"
 
 namespace flocktrack::io {
 
@@ -38,13 +38,13 @@ struct StepExtras {
 
 // The first fields of summary.json: what was run (scenario, law, agents,
 // seed, dimensions, dt, interaction_range, obstacles, gap_time).
-JsonObject run_description(const Scenario& scenario, const std::string& law, const std::string& source,
+JsonObject run_description(const RunModel& scenario, const std::string& law, const std::string& source,
                            const std::string& dds);
 
 class RunRecorder {
  public:
   // Creates dir if needed. Throws std::runtime_error if it cannot write there.
-  RunRecorder(const std::filesystem::path& dir, const Scenario& scenario, Law law, RecorderOptions options);
+  RunRecorder(const std::filesystem::path& dir, const RunModel& scenario, Law law, RecorderOptions options);
   ~RunRecorder();
   RunRecorder(const RunRecorder&) = delete;
   RunRecorder& operator=(const RunRecorder&) = delete;
@@ -71,7 +71,7 @@ class RunRecorder {
   bool is_snapshot_step(int step) const;
 
   std::filesystem::path dir_;
-  const Scenario scenario_;  // a copy: no caller's scenario has to outlive the recorder
+  const RunModel scenario_;  // a copy: no caller's scenario has to outlive the recorder
   Law law_;
   RecorderOptions options_;
   AppendFile metrics_;

@@ -19,11 +19,6 @@ class ScenarioError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// The model itself lives in common (run_model.hpp); io only parses and
-// validates it. The alias keeps io::Scenario spelling valid while callers move
-// to RunModel.
-using Scenario = flocktrack::RunModel;
-
 enum class TargetLoading { Load, Skip };
 
 // Bounds on what a scenario may ask for, so that a typo cannot ask for hours

@@ -50,7 +50,7 @@ AgentState rear_join_state(std::span<const AgentState> flock, const TargetState&
 int body_every_steps(double control_hz, double dt);
 
 // 0: the run completed; 1: it failed (as WorldNode::run).
-int run_realtime_world(transport::Participant& participant, const io::Scenario& scenario, const WorldOptions& options,
+int run_realtime_world(transport::Participant& participant, const RunModel& scenario, const WorldOptions& options,
                        const RealtimeWorldOptions& realtime, const std::atomic<bool>& stop);
 
 }  // namespace flocktrack::world

@@ -11,7 +11,7 @@
 #include "flocktrack/common/com_consensus.hpp"
 #include "flocktrack/common/flock.hpp"
 #include "flocktrack/common/flock_metrics.hpp"
-#include "flocktrack/io/scenario.hpp"
+#include "flocktrack/common/run_model.hpp"
 
 namespace flocktrack::world {
 
@@ -39,7 +39,7 @@ class Simulation {
  public:
   // `initial` in ascending id order. The scenario must have a target.
   // Throws StateDiverged if `initial` is out of bounds.
-  Simulation(const io::Scenario& scenario, Law law, std::vector<AgentState> initial);
+  Simulation(const RunModel& scenario, Law law, std::vector<AgentState> initial);
 
   int step_index() const { return step_; }  // steps taken so far
   double time() const { return step_ * scenario_.dt; }
@@ -69,7 +69,7 @@ class Simulation {
   // Throws StateDiverged naming the first agent of `state` out of bounds.
   static void check_bounds(std::span<const AgentState> state, int step);
 
-  const io::Scenario scenario_;  // a copy: no caller's scenario has to outlive the engine
+  const RunModel scenario_;  // a copy: no caller's scenario has to outlive the engine
   FlockModel model_;
   std::vector<AgentState> agents_;
   NeighbourGrid grid_;

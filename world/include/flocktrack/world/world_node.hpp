@@ -26,7 +26,7 @@
 #include <string>
 #include <vector>
 
-#include "flocktrack/io/scenario.hpp"
+#include "flocktrack/common/run_model.hpp"
 #include "flocktrack/transport/participant.hpp"
 
 namespace flocktrack::world {
@@ -61,14 +61,14 @@ struct WorldOptions {
 
 class WorldNode {
  public:
-  WorldNode(transport::Participant& participant, const io::Scenario& scenario, WorldOptions options);
+  WorldNode(transport::Participant& participant, const RunModel& scenario, WorldOptions options);
   // 0: the run completed; 1: it failed (agents missing, no agent left,
   // diverging physics, another world on the domain, stop).
   int run(const std::atomic<bool>& stop);
 
  private:
   transport::Participant& participant_;
-  const io::Scenario scenario_;
+  const RunModel scenario_;
   WorldOptions options_;
 };
 
