@@ -25,7 +25,7 @@ using Clock = std::chrono::steady_clock;
 using std::chrono::milliseconds;
 using transport::Body;
 using transport::Control;
-using transport::NeighborState;
+using transport::NeighbourState;
 using transport::Ownership;
 using transport::ParticipantKey;
 using transport::RunPhase;
@@ -252,7 +252,7 @@ class Session {
   const CentreOfMass& refine_consensus() {
     heard_.clear();
     for (const AgentState& nb : neighbours_) {
-      const NeighborState& s = inbox_->current().at(nb.id);
+      const NeighbourState& s = inbox_->current().at(nb.id);
       const ConsensusShare share{{to_vec(s.estimate_q), to_vec(s.estimate_p)}, s.degree};
       if (!share.z.q.allFinite() || !share.z.p.allFinite() || share.degree < 1) continue;
       heard_.push_back(share);
@@ -353,7 +353,7 @@ class Session {
     refused_.clear();
     exchange_->take(incoming_, refused_);
     for (const RefusedState& r : refused_) refuse(r);
-    for (const NeighborState& s : incoming_) {
+    for (const NeighbourState& s : incoming_) {
       if (s.id == id_) continue;  // our own sample, delivered inside this process: no traffic
       // The load counts distinct states (what range-limited discovery
       // delivers); repeats show in the bytes received and in the senders'
@@ -482,7 +482,7 @@ class Session {
   Body body_;
   bool have_body_ = false;
   AgentState self_;
-  NeighborState state_;
+  NeighbourState state_;
   Control control_;
   bool any_control_ = false;  // control_ holds a control we sent (step k's or, while gathering, k - 1's)
   bool published_ = false;  // a state was published: repeats may be due
@@ -512,7 +512,7 @@ class Session {
   std::vector<RefusedState> refused_;
   std::set<ParticipantKey> refused_senders_;
   std::vector<Body> bodies_;
-  std::vector<NeighborState> incoming_;
+  std::vector<NeighbourState> incoming_;
   std::set<std::uint64_t> foreign_runs_;
   std::set<int> reported_bad_;
   std::uint32_t rx_states_ = 0, rejected_ = 0;

@@ -4,7 +4,7 @@
 
 namespace flocktrack::agent {
 
-Fresh FreshStates::offer(const transport::NeighborState& s) {
+Fresh FreshStates::offer(const transport::NeighbourState& s) {
   if (s.id < 0 || s.id == self_ || !plausible(s.q) || !plausible(s.p)) return Fresh::Implausible;
   const auto it = newest_.find(s.id);
   if (it != newest_.end() && it->second.step >= s.step) return Fresh::Stale;

@@ -8,7 +8,7 @@ namespace {
 
 constexpr double kAbsurd = 1e9;  // metres or m/s: no scenario comes near it
 
-bool same_values(const transport::NeighborState& a, const transport::NeighborState& b) {
+bool same_values(const transport::NeighbourState& a, const transport::NeighbourState& b) {
   return a.q == b.q && a.p == b.p;
 }
 
@@ -29,9 +29,9 @@ void NeighbourInbox::set_step(std::uint32_t k) {
   step_ = k;
 }
 
-Offer NeighbourInbox::offer(const transport::NeighborState& s) {
+Offer NeighbourInbox::offer(const transport::NeighbourState& s) {
   if (s.id < 0 || s.id >= flock_size_ || s.id == self_ || !plausible(s.q) || !plausible(s.p)) return Offer::Implausible;
-  std::map<std::int32_t, transport::NeighborState>* slot = nullptr;
+  std::map<std::int32_t, transport::NeighbourState>* slot = nullptr;
   if (s.step == step_) slot = &current_;
   else if (s.step == step_ + 1) slot = &next_;
   else if (s.step < step_) return Offer::Repeat;

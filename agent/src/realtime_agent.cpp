@@ -26,7 +26,7 @@ using Clock = std::chrono::steady_clock;
 using std::chrono::milliseconds;
 using transport::Body;
 using transport::Control;
-using transport::NeighborState;
+using transport::NeighbourState;
 using transport::Ownership;
 using transport::ParticipantKey;
 using transport::RunPhase;
@@ -155,7 +155,7 @@ class RealtimeSession {
     body_at_ = now;
     self_ = {id_, to_vec(body_.q), to_vec(body_.p)};
     exchange_->follow(self_.q - to_vec(body_.target_q));  // cells in the target's frame, as in lock-step
-    NeighborState state{id_, body_.step, body_.q, body_.p};
+    NeighbourState state{id_, body_.step, body_.q, body_.p};
     if (law_ == Law::Consensus) {
       // z_i and d_i as in lock-step, but d_i is the count of states we used
       // last time: in real time no one tells an agent its true |N_i|.
@@ -212,7 +212,7 @@ class RealtimeSession {
     if (law_ == Law::Consensus) {
       heard_.clear();
       for (const AgentState& nb : neighbours_) {
-        const NeighborState& s = fresh_->newest().at(nb.id);
+        const NeighbourState& s = fresh_->newest().at(nb.id);
         heard_.push_back({{to_vec(s.estimate_q), to_vec(s.estimate_p)}, s.degree});
       }
       estimate_ = consensus_refine(share_, heard_);
@@ -291,7 +291,7 @@ class RealtimeSession {
       refused_.clear();
       exchange_->take(incoming_, refused_);
       for (const RefusedState& r : refused_) refuse(r);
-      for (const NeighborState& s : incoming_) {
+      for (const NeighbourState& s : incoming_) {
         if (s.id == id_) continue;
         ++rx_states_;
         const Fresh verdict = fresh_->offer(s);
@@ -379,7 +379,7 @@ class RealtimeSession {
   std::vector<RefusedState> refused_;
   std::set<ParticipantKey> refused_senders_;
   std::vector<Body> bodies_;
-  std::vector<NeighborState> incoming_;
+  std::vector<NeighbourState> incoming_;
   std::set<int> reported_bad_;
   std::uint32_t rx_states_ = 0, rejected_ = 0;
   std::uint64_t controls_sent_ = 0, controls_skipped_ = 0, body_reader_renewals_ = 0;

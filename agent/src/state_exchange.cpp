@@ -4,7 +4,7 @@
 
 namespace flocktrack::agent {
 
-using transport::NeighborState;
+using transport::NeighbourState;
 using transport::Ownership;
 using transport::ParticipantKey;
 
@@ -35,8 +35,8 @@ bool StateExchange::update_roster() {
 void StateExchange::follow(const Vec& q) {
   if (everyone_) {
     if (!writer_) {
-      writer_ = participant_.create_writer<NeighborState>({"all"});
-      readers_[""] = participant_.create_reader<NeighborState>({"all"});
+      writer_ = participant_.create_writer<NeighbourState>({"all"});
+      readers_[""] = participant_.create_reader<NeighbourState>({"all"});
     }
     return;
   }
@@ -48,7 +48,7 @@ void StateExchange::follow(const Vec& q) {
   if (!writer_ || region != writer_region_) {
     if (writer_) matches_of_replaced_writers_ += writer_->reader_matches();
     writer_.reset();
-    writer_ = participant_.create_writer<NeighborState>({name}, region);
+    writer_ = participant_.create_writer<NeighbourState>({name}, region);
   } else if (name != writer_cell_) {
     writer_->set_partitions({name});
   }
@@ -69,7 +69,7 @@ void StateExchange::follow(const Vec& q) {
   for (const auto& [subtopic, partitions] : wanted) {
     auto it = readers_.find(subtopic);
     if (it == readers_.end())
-      readers_[subtopic] = participant_.create_reader<NeighborState>(partitions, subtopic);
+      readers_[subtopic] = participant_.create_reader<NeighbourState>(partitions, subtopic);
     else if (interest_[subtopic] != partitions)
       it->second->set_partitions(partitions);
   }
@@ -80,18 +80,18 @@ void StateExchange::renew() {
   for (auto& [subtopic, reader] : readers_) {
     reader->take(kept_, &kept_senders_);
     reader.reset();
-    reader = everyone_ ? participant_.create_reader<NeighborState>({"all"})
-                       : participant_.create_reader<NeighborState>(interest_.at(subtopic), subtopic);
+    reader = everyone_ ? participant_.create_reader<NeighbourState>({"all"})
+                       : participant_.create_reader<NeighbourState>(interest_.at(subtopic), subtopic);
   }
 }
 
-void StateExchange::publish(const NeighborState& state) { writer_->write(state); }
+void StateExchange::publish(const NeighbourState& state) { writer_->write(state); }
 
 std::uint64_t StateExchange::reader_matches() const {
   return matches_of_replaced_writers_ + (writer_ ? writer_->reader_matches() : 0);
 }
 
-void StateExchange::take(std::vector<NeighborState>& out, std::vector<RefusedState>& refused) {
+void StateExchange::take(std::vector<NeighbourState>& out, std::vector<RefusedState>& refused) {
   taken_.swap(kept_);
   taken_senders_.swap(kept_senders_);
   kept_.clear();

@@ -171,8 +171,8 @@ int run_agent(const Options& o) {
   auto config = p->create_reader<ft::RunConfig>();
   auto status = p->create_reader<ft::RunStatus>();
   auto body = p->create_reader<ft::Body>({named("a", o.id)});
-  auto state_w = p->create_writer<ft::NeighborState>({named("c", cell)});
-  auto state_r = p->create_reader<ft::NeighborState>(reader_cells(o.id, o));
+  auto state_w = p->create_writer<ft::NeighbourState>({named("c", cell)});
+  auto state_r = p->create_reader<ft::NeighbourState>(reader_cells(o.id, o));
   auto control = p->create_writer<ft::Control>();
   const int neighbours = agents_in_cell(cell - 1, o) + agents_in_cell(cell, o) + agents_in_cell(cell + 1, o);
 

@@ -127,8 +127,8 @@ int run_agent(const Options& o) {
   auto config = p->create_reader<ft::RunConfig>();
   auto status = p->create_reader<ft::RunStatus>();
   auto body = p->create_reader<ft::Body>({agent_partition(i)});
-  auto state_w = p->create_writer<ft::NeighborState>({cell_name(block_of(i))});
-  auto state_r = p->create_reader<ft::NeighborState>(state_read_partitions(i, o.agents));
+  auto state_w = p->create_writer<ft::NeighbourState>({cell_name(block_of(i))});
+  auto state_r = p->create_reader<ft::NeighbourState>(state_read_partitions(i, o.agents));
   auto control = p->create_writer<ft::Control>();
   const int peers = state_peers(i, o.agents);
   join->write({static_cast<std::uint64_t>(i), static_cast<std::int32_t>(::getpid()), "localhost"});
@@ -142,7 +142,7 @@ int run_agent(const Options& o) {
   const auto match_deadline = Clock::now() + std::chrono::duration<double>(o.timeout_s);
   std::vector<ft::Body> bodies;
   std::vector<ft::RunStatus> statuses;
-  std::vector<ft::NeighborState> states;
+  std::vector<ft::NeighbourState> states;
   std::map<std::uint32_t, std::set<int>> seen_states;  // step -> ids
   std::set<std::uint32_t> pending;                     // steps waiting for neighbours
   std::vector<ft::Assignment> a_sink;

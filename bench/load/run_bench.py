@@ -3,7 +3,7 @@
 
 Runs the sine scenario distributed for every n and law and reads the world's
 load accounting (summary.json, from the counters of the transport layer):
-NeighborState samples received per agent per step (mean, p95), the true
+NeighbourState samples received per agent per step (mean, p95), the true
 neighbour count from ground truth, payload bytes received, discovery events.
 With --wire it also runs each case in network namespaces (bench/load/netns_run.sh)
 and adds the bytes that crossed each host's interface.
@@ -147,7 +147,7 @@ def plot(rows, path):
     truth = sorted({(r["n"], r["true_neighbours_per_agent_step"]) for r in rows if r["law"] == "multi"})
     if truth:
         a.plot([t[0] for t in truth], [t[1] for t in truth], "k:", label="true neighbours (Multi-CoM run)")
-    a.set(xscale="log", yscale="log", xlabel="agents n", ylabel="NeighborState samples received / agent / step",
+    a.set(xscale="log", yscale="log", xlabel="agents n", ylabel="NeighbourState samples received / agent / step",
           title="Received samples per agent per step")
     b.set(xscale="log", yscale="log", xlabel="agents n", ylabel="bytes received / agent / step",
           title="Received bytes per agent per step")

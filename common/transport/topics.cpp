@@ -19,7 +19,7 @@ constexpr TopicRow row() {
 // Indexed by Topic.
 constexpr TopicRow kTopics[kTopicCount] = {
     row<JoinRequest>(), row<Assignment>(), row<RunConfig>(), row<RunStatus>(),
-    row<Body>(),        row<NeighborState>(), row<Control>(), row<TargetSample>(),
+    row<Body>(),        row<NeighbourState>(), row<Control>(), row<TargetSample>(),
     row<Roster>(),
 };
 

@@ -11,11 +11,11 @@ namespace {
 
 using flocktrack::agent::Fresh;
 using flocktrack::agent::FreshStates;
-using flocktrack::transport::NeighborState;
+using flocktrack::transport::NeighbourState;
 
 constexpr std::int32_t kSelf = 3;
 
-NeighborState state(std::int32_t id, std::uint32_t step, double x = 1.0) {
+NeighbourState state(std::int32_t id, std::uint32_t step, double x = 1.0) {
   return {id, step, {x, 2.0, 0.0}, {0.5, -0.25, 0.0}};
 }
 

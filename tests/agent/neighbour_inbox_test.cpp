@@ -12,12 +12,12 @@ namespace {
 
 using flocktrack::agent::NeighbourInbox;
 using flocktrack::agent::Offer;
-using flocktrack::transport::NeighborState;
+using flocktrack::transport::NeighbourState;
 
 constexpr std::int32_t kSelf = 3;
 constexpr std::int32_t kFlock = 20;
 
-NeighborState state(std::int32_t id, std::uint32_t step, double x = 1.0) {
+NeighbourState state(std::int32_t id, std::uint32_t step, double x = 1.0) {
   return {id, step, {x, 2.0, 0.0}, {0.5, -0.25, 0.0}};
 }
 
@@ -75,7 +75,7 @@ TEST(NeighbourInbox, AFarFutureStateDoesNotDisplaceTheCurrentOne) {
 TEST(NeighbourInbox, RejectsImplausibleValues) {
   NeighbourInbox inbox = inbox_at(0);
   const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
-  NeighborState s = state(7, 0);
+  NeighbourState s = state(7, 0);
   s.q[0] = nan;
   EXPECT_EQ(inbox.offer(s), Offer::Implausible);
   s = state(7, 0);
@@ -113,7 +113,7 @@ TEST(NeighbourInbox, AConflictingSecondStateIsRejectedAndTheFirstStays) {
   NeighbourInbox inbox = inbox_at(2);
   EXPECT_EQ(inbox.offer(state(7, 2, 1.0)), Offer::Kept);
   EXPECT_EQ(inbox.offer(state(7, 2, 1.5)), Offer::Conflicting);
-  NeighborState other_p = state(7, 2, 1.0);
+  NeighbourState other_p = state(7, 2, 1.0);
   other_p.p[2] = 1e-300;  // the smallest difference counts too
   EXPECT_EQ(inbox.offer(other_p), Offer::Conflicting);
   EXPECT_EQ(inbox.current().at(7).q[0], 1.0);

@@ -28,7 +28,7 @@ fa::CellScheme scheme() {
   return s;
 }
 
-ft::NeighborState state(int id, std::uint32_t step, const Vec& q) {
+ft::NeighbourState state(int id, std::uint32_t step, const Vec& q) {
   return {id, step, {q.x(), q.y(), q.z()}, {0, 0, 0}};
 }
 
@@ -59,9 +59,9 @@ fa::StateExchange exchange(InProcessParticipant& p, const World& w, bool everyon
 }
 
 // What the exchange hands out, after taking the roster.
-std::vector<ft::NeighborState> take(fa::StateExchange& x) {
+std::vector<ft::NeighbourState> take(fa::StateExchange& x) {
   EXPECT_TRUE(x.update_roster());
-  std::vector<ft::NeighborState> got;
+  std::vector<ft::NeighbourState> got;
   std::vector<fa::RefusedState> refused;
   x.take(got, refused);
   EXPECT_TRUE(refused.empty());
@@ -112,7 +112,7 @@ TEST(StateExchange, HearsANeighbourInRangeAndNotOneFarAway) {
   a.publish(state(0, 0, qa));
   b.publish(state(1, 0, qb));
   c.publish(state(2, 0, qc));
-  std::vector<ft::NeighborState> got = take(a);
+  std::vector<ft::NeighbourState> got = take(a);
   ASSERT_EQ(got.size(), 2u);  // its own sample and b's
   EXPECT_EQ(got[0].id + got[1].id, 1);
   got = take(c);
@@ -129,7 +129,7 @@ TEST(StateExchange, SamplesOfAClosedReaderAreKept) {
   b.publish(state(1, 3, Vec(-5, 1, 0)));
   a.follow(Vec(30, 1, 0));  // far east: the reader on rm1_0 closes
   EXPECT_EQ(bus.readers_on("ft_state_rm1_0").size(), 1u);  // b's own; a's closed
-  const std::vector<ft::NeighborState> got = take(a);
+  const std::vector<ft::NeighbourState> got = take(a);
   ASSERT_EQ(got.size(), 1u);
   EXPECT_EQ(got[0].id, 1);
   EXPECT_EQ(got[0].step, 3u);
@@ -146,7 +146,7 @@ TEST(StateExchange, SingleComHearsEveryoneInOnePartition) {
   EXPECT_EQ(bus.stats().writers_created, 3);  // the roster's and two state writers
   EXPECT_EQ(bus.stats().partition_changes, 0);
   b.publish(state(1, 0, Vec(500, 0, 0)));
-  const std::vector<ft::NeighborState> got = take(a);
+  const std::vector<ft::NeighbourState> got = take(a);
   ASSERT_EQ(got.size(), 1u);
   EXPECT_FALSE(only_writer(bus).has_value());  // two writers
   EXPECT_EQ(bus.readers_on("ft_state").size(), 2u);
@@ -164,7 +164,7 @@ TEST(StateExchange, RenewRecreatesTheReadersAndKeepsWhatArrived) {
   a.renew();
   EXPECT_EQ(bus.stats().readers_created, created + static_cast<int>(a.reader_count()));
   b.publish(state(1, 8, Vec(5, 1, 0)));  // the renewed readers hear b
-  const std::vector<ft::NeighborState> got = take(a);
+  const std::vector<ft::NeighbourState> got = take(a);
   // On a transient-local State topic a renewed reader is a new reader, so it
   // gets b's step 7 from b's history once more (as on DDS); step 7 first, as
   // received before the renewal, step 8 last.
@@ -189,7 +189,7 @@ TEST(StateExchange, AStateForAnotherParticipantsIdIsRefusedAsAnImpostors) {
   r.publish(state(7, 0, Vec(6, 1, 0)));  // an id the world gave no one
   b.publish(state(1, 0, Vec(5, 1, 0)));
   ASSERT_TRUE(a.update_roster());
-  std::vector<ft::NeighborState> got;
+  std::vector<ft::NeighbourState> got;
   std::vector<fa::RefusedState> refused;
   a.take(got, refused);
   ASSERT_EQ(got.size(), 1u);
@@ -214,7 +214,7 @@ TEST(StateExchange, BeforeTheRosterNothingIsHandedOutAndARosterFromAnyoneButTheW
   b.publish(state(1, 0, Vec(5, 1, 0)));
   EXPECT_FALSE(a.update_roster());
   EXPECT_EQ(a.foreign_rosters(), 1u);
-  std::vector<ft::NeighborState> got;
+  std::vector<ft::NeighbourState> got;
   std::vector<fa::RefusedState> refused;
   a.take(got, refused);
   EXPECT_TRUE(got.empty());

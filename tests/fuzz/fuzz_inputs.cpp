@@ -105,7 +105,7 @@ const RunModel& sine() {
   return s;
 }
 
-std::string describe(const transport::NeighborState& s) {
+std::string describe(const transport::NeighbourState& s) {
   return "state id " + std::to_string(s.id) + " step " + std::to_string(s.step) + " q [" + std::to_string(s.q[0]) +
          ", " + std::to_string(s.q[1]) + ", " + std::to_string(s.q[2]) + "] p [" + std::to_string(s.p[0]) + ", " +
          std::to_string(s.p[1]) + ", " + std::to_string(s.p[2]) + "]";
@@ -218,15 +218,15 @@ Outcome inbox_script(std::span<const std::uint8_t> bytes) {
   agent::NeighbourInbox inbox(self, flock);
   inbox.set_step(in.byte() % 4);
   // What we offered that was kept, per step: a kept state is never replaced.
-  std::vector<transport::NeighborState> kept;
+  std::vector<transport::NeighbourState> kept;
   int offers = 0, rejected = 0;
   while (!in.empty() && offers < 4096) {
     if (in.byte() % 16 == 0) {  // the agent moves on (by one, or a jump)
       const std::uint32_t k = in.byte() % 4 == 0 ? inbox.step() + 2 + in.byte() % 8 : inbox.step() + 1;
       inbox.set_step(k);
-      std::erase_if(kept, [&](const transport::NeighborState& s) { return s.step < k; });
+      std::erase_if(kept, [&](const transport::NeighbourState& s) { return s.step < k; });
     }
-    transport::NeighborState s;
+    transport::NeighbourState s;
     s.id = in.id(self);
     s.step = in.step(inbox.step());
     s.q = in.vec();

@@ -41,7 +41,7 @@ Outcome initial_csv(const std::string& text, const std::filesystem::path& dir, c
 // record.pb bytes written to dir and checked (io::check_record).
 Outcome record_bytes(const std::string& bytes, const std::filesystem::path& dir);
 
-// A script of NeighborState samples and step changes (decoded from bytes:
+// A script of NeighbourState samples and step changes (decoded from bytes:
 // hostile ids, steps and values) offered to an agent's NeighbourInbox; what
 // it keeps is then fed to each control law, whose u must be finite.
 Outcome inbox_script(std::span<const std::uint8_t> bytes);

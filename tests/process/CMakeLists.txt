@@ -44,7 +44,7 @@ if("fastdds" IN_LIST FLOCKTRACK_BACKENDS AND "cyclonedds" IN_LIST FLOCKTRACK_BAC
     multi 65 16 300 fastdds fastdds,cyclonedds)
   flocktrack_process_test(process.lockstep_equal.cyclone_world lockstep_equal.sh process 1500
     multi 61 12 200 cyclonedds fastdds)
-  # Law consensus: the share in NeighborState crosses vendors unchanged.
+  # Law consensus: the share in NeighbourState crosses vendors unchanged.
   flocktrack_process_test(process.lockstep_equal.mixed_consensus lockstep_equal.sh process 1500
     consensus 37 16 300 fastdds fastdds,cyclonedds)
 endif()

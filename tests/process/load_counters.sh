@@ -35,6 +35,6 @@ check "$WORK/single/summary.json" "d['neighbour_samples_rx_per_agent_step']['mea
 # Every step wrote a load row whose true-neighbour mean is 4/3.
 rows=$(awk -F, 'NR > 1 && $8 + 0 > 1.3333 && $8 + 0 < 1.3334' "$WORK/multi/load.csv" | wc -l)
 [ "$rows" = $STEPS ] || fail "load.csv: $rows of $STEPS rows with 4/3 true neighbours per agent"
-# NeighborState payload: 4-byte encapsulation + id + step + 6 doubles = 60 bytes (XCDR1).
+# NeighbourState payload: 4-byte encapsulation + id + step + 6 doubles = 60 bytes (XCDR1).
 check "$WORK/multi/summary.json" "d['neighbour_misses']" 0
 echo "PASS: Multi-CoM received exactly $((4 * STEPS)) states, Single-CoM exactly $((6 * STEPS)) = n(n-1)*steps ($DDS)"

@@ -1,18 +1,18 @@
 // flocktrack-rogue: a misbehaving participant for tests (issue 17). It joins
 // a run's DDS domain from outside the run and reproduces one attack per
 // --mode until --seconds have passed:
-//   invalid         NeighborState samples with NaN, inf and absurd values in partition "all"
+//   invalid         NeighbourState samples with NaN, inf and absurd values in partition "all"
 //   huge-control    on every Body(i, k) it overhears, Control{i, k, u = 1e300}: before agent i can answer
 //   nan-control     the same with u = NaN
-//   future-step     on every NeighborState(j, k) it overhears, the same values as step k + 100
+//   future-step     on every NeighbourState(j, k) it overhears, the same values as step k + 100
 //   forged-state    agent j's state of step k, --offset off in the x of q or p (--field):
 //                   --ahead 1: from j's Body(k), before j itself can send it; --ahead 0: from
-//                   j's own NeighborState(k), after it (the attack of issue 17 item 7)
+//                   j's own NeighbourState(k), after it (the attack of issue 17 item 7)
 //   forged-status   RunStatus{random run id, Aborted}
 //   copied-status   RunStatus{the run's own id (read from ft_config), Aborted}
 //   forged-joins    --count JoinRequests with random tokens (pid 0, host "rogue": not a local agent)
 //   forged-config   a RunConfig of another run id: a second world on the domain
-//   replay          every NeighborState and Control it overhears, sent again unchanged
+//   replay          every NeighbourState and Control it overhears, sent again unchanged
 //                   every 100 ms from its own participant (old steps, true values)
 //   flood           on every Body(i, k): --count states of id i for steps k and k + 1
 //                   and --count controls for (i, k), each a little off, as fast as it can
@@ -41,7 +41,7 @@ namespace {
 
 using namespace flocktrack;
 using Clock = std::chrono::steady_clock;
-using transport::NeighborState;
+using transport::NeighbourState;
 
 std::uint64_t random_u64() {
   std::random_device rd;
@@ -59,7 +59,7 @@ struct Attack {
 };
 
 void invalid_states(Attack& a) {
-  auto writer = a.p.create_writer<NeighborState>({"all"});
+  auto writer = a.p.create_writer<NeighbourState>({"all"});
   const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
   while (a.going()) {
     for (std::uint32_t k = 0; k < 300; ++k) {
@@ -116,14 +116,14 @@ void forged_controls(Attack& a, int agents, double u) {
 // `--cells S,0,1,1` and S beyond the flock's extent (every agent then sits in
 // one of cells c0_0, c-1_0, c0_-1, c-1_-1, each its own region topic).
 struct StateChannel {
-  std::unique_ptr<transport::Reader<NeighborState>> reader;
-  std::unique_ptr<transport::Writer<NeighborState>> writer;
+  std::unique_ptr<transport::Reader<NeighbourState>> reader;
+  std::unique_ptr<transport::Writer<NeighbourState>> writer;
 };
 
 std::vector<StateChannel> state_channels(transport::Participant& p, const std::string& cells) {
   std::vector<StateChannel> out;
   if (cells == "all") {
-    out.push_back({p.create_reader<NeighborState>({"all"}), p.create_writer<NeighborState>({"all"})});
+    out.push_back({p.create_reader<NeighbourState>({"all"}), p.create_writer<NeighbourState>({"all"})});
     return out;
   }
   for (const char* x : {"0", "-1"})
@@ -131,7 +131,7 @@ std::vector<StateChannel> state_channels(transport::Participant& p, const std::s
       const std::string cell = std::string("c") + x + "_" + y;
       std::string region = std::string("r") + x + "_" + y;
       std::replace(region.begin(), region.end(), '-', 'm');
-      out.push_back({p.create_reader<NeighborState>({cell}, region), p.create_writer<NeighborState>({cell}, region)});
+      out.push_back({p.create_reader<NeighbourState>({cell}, region), p.create_writer<NeighbourState>({cell}, region)});
     }
   return out;
 }
@@ -143,7 +143,7 @@ void forged_states(Attack& a, const std::string& cells, Forge forge) {
   auto channels = state_channels(a.p, cells);
   std::set<std::pair<int, std::uint32_t>> seen;           // true states answered
   std::set<std::tuple<int, std::uint32_t, double, double>> forged;  // our own, which our readers get too
-  std::vector<NeighborState> got;
+  std::vector<NeighbourState> got;
   while (a.going()) {
     bool any = false;
     for (auto& ch : channels) {
@@ -152,7 +152,7 @@ void forged_states(Attack& a, const std::string& cells, Forge forge) {
       any = any || !got.empty();
       for (const auto& s : got) {
         if (forged.count({s.id, s.step, s.q[0], s.p[0]}) || !seen.insert({s.id, s.step}).second) continue;
-        NeighborState f = s;
+        NeighbourState f = s;
         forge(f);
         forged.insert({f.id, f.step, f.q[0], f.p[0]});
         ch.writer->write(f);
@@ -169,7 +169,7 @@ template <class Forge>
 void forged_states_ahead(Attack& a, const std::string& cells, int agents, Forge forge) {
   auto channels = state_channels(a.p, cells);
   overhear_bodies(a, agents, [&](const transport::Body& b) {
-    NeighborState f{b.id, b.step, b.q, b.p};
+    NeighbourState f{b.id, b.step, b.q, b.p};
     forge(f);
     for (auto& ch : channels) ch.writer->write(f);
     ++a.sent;
@@ -182,7 +182,7 @@ void replay(Attack& a, const std::string& cells) {
   auto channels = state_channels(a.p, cells);
   auto control_reader = a.p.create_reader<transport::Control>();
   auto control_writer = a.p.create_writer<transport::Control>();
-  std::vector<NeighborState> states;
+  std::vector<NeighbourState> states;
   std::vector<transport::Control> controls, got;
   std::set<std::tuple<int, std::uint32_t>> replayed_controls;
   while (a.going()) {
@@ -215,7 +215,7 @@ void flood(Attack& a, const std::string& cells, int agents, int count) {
     for (int i = 0; i < count; ++i) {
       const double off = 0.01 * (i + 1);
       for (std::uint32_t step : {b.step, b.step + 1}) {
-        NeighborState f{b.id, step, b.q, b.p};
+        NeighbourState f{b.id, step, b.q, b.p};
         f.q[0] += off;
         for (auto& ch : channels) ch.writer->write(f);
         ++a.sent;
@@ -323,11 +323,11 @@ int main(int argc, char** argv) {
   else if (mode == "huge-control") forged_controls(a, agents, 1e300);
   else if (mode == "nan-control") forged_controls(a, agents, std::numeric_limits<double>::quiet_NaN());
   else if (mode == "future-step")
-    forged_states(a, cells, [](NeighborState& s) {
+    forged_states(a, cells, [](NeighbourState& s) {
       s.step += 100;
     });
   else if (mode == "forged-state") {
-    auto forge = [&](NeighborState& s) { (field == "q" ? s.q : s.p)[0] += offset; };
+    auto forge = [&](NeighbourState& s) { (field == "q" ? s.q : s.p)[0] += offset; };
     if (ahead) forged_states_ahead(a, cells, agents, forge);
     else forged_states(a, cells, forge);
   }

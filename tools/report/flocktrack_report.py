@@ -7,7 +7,7 @@ Reads run folders written by `flocktrack sim` or the distributed world
   error_<scenario>.png      CoM-to-target error vs time, one curve per run (Fig. 3)
   snapshots_<scenario>.png  one row per run: start / connected / at the obstacles / end (Fig. 4);
                             3-D runs get matplotlib 3-D axes, each panel a cube around the flock
-  load.png                  received NeighborState samples and bytes per agent per step vs n
+  load.png                  received NeighbourState samples and bytes per agent per step vs n
                             (only with --load)
   report.md                 the list of figures and a table of each run's summary
 
@@ -609,7 +609,7 @@ def true_neighbour_reference(rows):
 
 
 def plot_load(rows, out_path):
-    """Left: NeighborState samples received per agent per step (mean, p95 as upper bar)
+    """Left: NeighbourState samples received per agent per step (mean, p95 as upper bar)
     with the true neighbour count; right: payload and wire bytes per agent per step.
     Colour = law, marker/line style = DDS vendor."""
     series = load_series(rows)
@@ -643,7 +643,7 @@ def plot_load(rows, out_path):
     set_log_if_positive(ax_rx, all_n, all_rx)
     set_log_if_positive(ax_b, all_n, all_b)
     ax_rx.set_xlabel("n (agents)")
-    ax_rx.set_ylabel("NeighborState samples received / agent / step")
+    ax_rx.set_ylabel("NeighbourState samples received / agent / step")
     ax_rx.set_title("Received state samples (mean, bar to p95)")
     ax_b.set_xlabel("n (agents)")
     ax_b.set_ylabel("bytes received / agent / step")
@@ -735,7 +735,7 @@ def make_report(args):
     if load_rows is not None:
         log(f"writing {os.path.join(args.out, 'load.png')} ({len(load_rows)} row(s))")
         plot_load(load_rows, os.path.join(args.out, "load.png"))
-        figures.append(("load.png", "received NeighborState samples and bytes per agent per step vs n"))
+        figures.append(("load.png", "received NeighbourState samples and bytes per agent per step vs n"))
     md = write_report_md(args.out, figures, runs, args.load)
     log(f"wrote {md}")
 

@@ -202,11 +202,11 @@ TEST_P(Conformance, EveryTopicRoundTripsFieldByField) {
 
 TEST_P(Conformance, ReadersOfTheWritersOwnParticipantReceiveToo) {
   auto a = make("a"), b = make("b");
-  auto w = writer<ft::NeighborState>(*a);
-  auto own = reader<ft::NeighborState>(*a);
-  auto other = reader<ft::NeighborState>(*b);
+  auto w = writer<ft::NeighbourState>(*a);
+  auto own = reader<ft::NeighbourState>(*a);
+  auto other = reader<ft::NeighbourState>(*b);
   ASSERT_TRUE(matched(*w, 2) && matched(*own, 1) && matched(*other, 1));
-  w->write(sample<ft::NeighborState>(1, 1));
+  w->write(sample<ft::NeighbourState>(1, 1));
   EXPECT_EQ(take(*a, *own, 1).size(), 1u);
   EXPECT_EQ(take(*b, *other, 1).size(), 1u);
 }
@@ -253,42 +253,42 @@ TEST_P(Conformance, EverySampleNamesTheParticipantThatWroteIt) {
 
 TEST_P(Conformance, PartitionsFilterAndEmptyIsTheDefaultPartition) {
   auto a = make("a"), b = make("b");
-  auto w = writer<ft::NeighborState>(*a, {"c1"});
-  auto r1 = reader<ft::NeighborState>(*b, {"c1"});
-  auto r012 = reader<ft::NeighborState>(*b, {"c0", "c1", "c2"});
-  auto r2 = reader<ft::NeighborState>(*b, {"c2"});
-  auto rdefault = reader<ft::NeighborState>(*b);
-  auto wdefault = writer<ft::NeighborState>(*a);
+  auto w = writer<ft::NeighbourState>(*a, {"c1"});
+  auto r1 = reader<ft::NeighbourState>(*b, {"c1"});
+  auto r012 = reader<ft::NeighbourState>(*b, {"c0", "c1", "c2"});
+  auto r2 = reader<ft::NeighbourState>(*b, {"c2"});
+  auto rdefault = reader<ft::NeighbourState>(*b);
+  auto wdefault = writer<ft::NeighbourState>(*a);
   ASSERT_TRUE(matched(*w, 2) && matched(*r1, 1) && matched(*r012, 1));
   ASSERT_TRUE(matched(*wdefault, 1) && matched(*rdefault, 1));
   settle();
   EXPECT_EQ(w->matched_readers(), 2);
   EXPECT_EQ(r2->matched_writers(), 0);
   EXPECT_EQ(rdefault->matched_writers(), 1);
-  w->write(sample<ft::NeighborState>(1, 1));
-  wdefault->write(sample<ft::NeighborState>(2, 1));
+  w->write(sample<ft::NeighbourState>(1, 1));
+  wdefault->write(sample<ft::NeighbourState>(2, 1));
   EXPECT_EQ(key_seqs(take(*b, *r1, 1)), (std::vector<KeySeq>{{1, 1}}));
   EXPECT_EQ(key_seqs(take(*b, *r012, 1)), (std::vector<KeySeq>{{1, 1}}));
   EXPECT_EQ(key_seqs(take(*b, *rdefault, 1)), (std::vector<KeySeq>{{2, 1}}));
-  std::vector<ft::NeighborState> none;
+  std::vector<ft::NeighbourState> none;
   r2->take(none);
   EXPECT_TRUE(none.empty());
 }
 
 TEST_P(Conformance, SubtopicsAreSeparateTopics) {
   auto a = make("a"), b = make("b");
-  auto w = writer<ft::NeighborState>(*a, {}, "r0_0");
-  auto same = reader<ft::NeighborState>(*b, {}, "r0_0");
-  auto other = reader<ft::NeighborState>(*b, {}, "r1_0");
-  auto base = reader<ft::NeighborState>(*b);
+  auto w = writer<ft::NeighbourState>(*a, {}, "r0_0");
+  auto same = reader<ft::NeighbourState>(*b, {}, "r0_0");
+  auto other = reader<ft::NeighbourState>(*b, {}, "r1_0");
+  auto base = reader<ft::NeighbourState>(*b);
   ASSERT_TRUE(matched(*w, 1) && matched(*same, 1));
   settle();
   EXPECT_EQ(w->matched_readers(), 1);
   EXPECT_EQ(other->matched_writers(), 0);
   EXPECT_EQ(base->matched_writers(), 0);
-  w->write(sample<ft::NeighborState>(1, 1));
+  w->write(sample<ft::NeighbourState>(1, 1));
   EXPECT_EQ(take(*b, *same, 1).size(), 1u);
-  std::vector<ft::NeighborState> none;
+  std::vector<ft::NeighbourState> none;
   other->take(none);
   base->take(none);
   EXPECT_TRUE(none.empty());
@@ -507,18 +507,18 @@ TEST_P(Conformance, ADeliveryWakesTheReadersParticipant) {
 // before it (each wake is a context switch), and still on its timeout.
 TEST_P(Conformance, AWaitForSeveralSamplesWakesOnTheLastOfThem) {
   auto a = make("a"), b = make("b");
-  auto w = writer<ft::NeighborState>(*a);
-  auto r = reader<ft::NeighborState>(*b);
+  auto w = writer<ft::NeighbourState>(*a);
+  auto r = reader<ft::NeighbourState>(*b);
   ASSERT_TRUE(matched(*w, 1) && matched(*r, 1));
   for (int i = 0; i < 100 && b->wait_for_data(0ms); ++i) {
   }  // consume what discovery may have signalled
-  w->write(sample<ft::NeighborState>(1, 1));
-  std::vector<ft::NeighborState> got;
+  w->write(sample<ft::NeighbourState>(1, 1));
+  std::vector<ft::NeighbourState> got;
   ASSERT_TRUE(eventually([&] { return r->take(got) > 0 || !got.empty(); }));
   // One of the three samples asked for is here: the wait ends on its timeout.
   EXPECT_FALSE(b->wait_for_data(dds() ? 300ms : 0ms, 3));
-  w->write(sample<ft::NeighborState>(2, 1));
-  w->write(sample<ft::NeighborState>(3, 1));
+  w->write(sample<ft::NeighbourState>(2, 1));
+  w->write(sample<ft::NeighbourState>(3, 1));
   EXPECT_TRUE(b->wait_for_data(10s, 2));
   EXPECT_TRUE(eventually([&] {
     r->take(got);

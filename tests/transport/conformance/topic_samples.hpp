@@ -26,7 +26,7 @@ void for_each_topic(F&& f) {
   f.template operator()<ft::RunConfig>();
   f.template operator()<ft::RunStatus>();
   f.template operator()<ft::Body>();
-  f.template operator()<ft::NeighborState>();
+  f.template operator()<ft::NeighbourState>();
   f.template operator()<ft::Control>();
   f.template operator()<ft::TargetSample>();
   f.template operator()<ft::Roster>();
@@ -72,7 +72,7 @@ inline ft::Body sample(std::uint64_t key, std::uint32_t seq) {
   return b;
 }
 template <>
-inline ft::NeighborState sample(std::uint64_t key, std::uint32_t seq) {
+inline ft::NeighbourState sample(std::uint64_t key, std::uint32_t seq) {
   return {static_cast<std::int32_t>(key), seq, {double(key), double(seq), 0}, {0, 0, 0}};
 }
 template <>
@@ -111,7 +111,7 @@ inline std::pair<std::uint64_t, std::uint32_t> key_seq(const ft::RunStatus& m) {
 inline std::pair<std::uint64_t, std::uint32_t> key_seq(const ft::Body& m) {
   return {static_cast<std::uint64_t>(m.id), m.step};
 }
-inline std::pair<std::uint64_t, std::uint32_t> key_seq(const ft::NeighborState& m) {
+inline std::pair<std::uint64_t, std::uint32_t> key_seq(const ft::NeighbourState& m) {
   return {static_cast<std::uint64_t>(m.id), m.step};
 }
 inline std::pair<std::uint64_t, std::uint32_t> key_seq(const ft::Control& m) {
@@ -186,7 +186,7 @@ inline ft::Body rich_sample() {
           {10, 20, 30}, {0.1, 0.2, 0.3}, 9, 118, {-45.5, 1e-308, 0.25}};
 }
 template <>
-inline ft::NeighborState rich_sample() {
+inline ft::NeighbourState rich_sample() {
   return {-9, 4294967295u, {1.0 / 7, -1.0 / 9, 1e-310}, {123456.789, -0.5, 2.0}, {-0.0, 4.9e-324, 1e300},
           {-1.0 / 3, 2.5, -7.0}, -2147483647};
 }

@@ -144,7 +144,7 @@ bool equal(const ft::Body& a, const ft::Body& b) {
          same(a.target_q, b.target_q) && same(a.target_p, b.target_p) &&
          a.expected_neighbours == b.expected_neighbours && a.alive == b.alive;
 }
-bool equal(const ft::NeighborState& a, const ft::NeighborState& b) {
+bool equal(const ft::NeighbourState& a, const ft::NeighbourState& b) {
   return a.id == b.id && a.step == b.step && same(a.q, b.q) && same(a.p, b.p);
 }
 bool equal(const ft::Control& a, const ft::Control& b) {
@@ -179,7 +179,7 @@ std::vector<ft::Body> body_samples() {
   ft::Body c{2147483647, 4294967295u, 1e-9, {1, 2, 3}, {4, 5, 6}, {7, 8, 9}, {10, 11, 12}, -5, 2147483647};
   return {a, b, c};
 }
-std::vector<ft::NeighborState> state_samples() {
+std::vector<ft::NeighbourState> state_samples() {
   return {{5, 1000, {1.0 / 7, -1.0 / 9, 1e-310}, {123456.789, -0.5, 2.0}},
           {0, 0, {}, {}},
           {-9, 4294967295u, {-1e308, 1e308, 0.1}, {0.2, 0.3, 0.4}}};
@@ -214,7 +214,7 @@ int run_echo_child(int domain, int lifetime_s) {
   Echo<ft::RunConfig> e3(*p);
   Echo<ft::RunStatus> e4(*p);
   Echo<ft::Body> e5(*p);
-  Echo<ft::NeighborState> e6(*p);
+  Echo<ft::NeighbourState> e6(*p);
   Echo<ft::Control> e7(*p);
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(lifetime_s);
   while (std::chrono::steady_clock::now() < deadline && getppid() != 1) {
@@ -340,8 +340,8 @@ TEST(CycloneDdsParticipant, DefaultModeBindsOnlyLoopback) {
   const TestDomain d(11);
   auto a = make(d, "a");
   auto b = make(d, "b");
-  auto w = a->create_writer<ft::NeighborState>();
-  auto r = b->create_reader<ft::NeighborState>();
+  auto w = a->create_writer<ft::NeighbourState>();
+  auto r = b->create_reader<ft::NeighbourState>();
   ASSERT_TRUE(wait_matched(*a, *w, 1));
 
   std::set<std::string> inodes;
@@ -505,8 +505,8 @@ TEST(CycloneDdsParticipant, FiftyKeysKept) {
   // land and takes once, so a reader that keeps fewer instances cannot pass
   // by being emptied in between; a round that lost a sample is repeated (at
   // most 20 rounds).
-  auto sw = a->create_writer<ft::NeighborState>();
-  auto sr = b->create_reader<ft::NeighborState>();
+  auto sw = a->create_writer<ft::NeighbourState>();
+  auto sr = b->create_reader<ft::NeighbourState>();
   auto ctl_w = a->create_writer<ft::Control>();
   auto ctl_r = b->create_reader<ft::Control>();
   ASSERT_TRUE(wait_matched(*a, *sw, 1));
@@ -517,7 +517,7 @@ TEST(CycloneDdsParticipant, FiftyKeysKept) {
     for (int id = 0; id < 50; ++id) ctl_w->write({id, 1, {}, 0, 0, {}});
     b->wait_for_data(1s);
     std::this_thread::sleep_for(300ms);
-    std::vector<ft::NeighborState> states;
+    std::vector<ft::NeighbourState> states;
     std::vector<ft::Control> ctl;
     sr->take(states);
     ctl_r->take(ctl);

@@ -44,8 +44,8 @@ TEST(FastddsEncoding, EveryFieldRoundTripsAndSerializedSizeIsTheEncodersLength) 
 
 TEST(FastddsEncoding, EqualityTellsEveryFieldApart) {
   // The derived equality must see a change in the last field of a message
-  // (the consensus share of a NeighborState was once not compared).
-  ft::NeighborState a = rich_sample<ft::NeighborState>(), b = a;
+  // (the consensus share of a NeighbourState was once not compared).
+  ft::NeighbourState a = rich_sample<ft::NeighbourState>(), b = a;
   EXPECT_TRUE(equal(a, b));
   b.degree += 1;
   EXPECT_FALSE(equal(a, b));

@@ -184,7 +184,7 @@ bool write_until_data(ft::Participant& p, ft::Writer<T>& w, const T& sample) {
 
 // A keyed sample carrying a number, for the tests that run alike on a
 // reliable transient-local topic (Assignment) and on a best-effort volatile
-// one (NeighborState).
+// one (NeighbourState).
 template <class T>
 T numbered(int key, std::uint32_t n);
 template <>
@@ -192,11 +192,11 @@ ft::Assignment numbered<ft::Assignment>(int key, std::uint32_t n) {
   return {static_cast<std::uint64_t>(key), static_cast<std::int32_t>(n)};
 }
 template <>
-ft::NeighborState numbered<ft::NeighborState>(int key, std::uint32_t n) {
+ft::NeighbourState numbered<ft::NeighbourState>(int key, std::uint32_t n) {
   return {key, n, {double(n), 0, 0}, {0, 0, 0}};
 }
 std::uint32_t number_of(const ft::Assignment& s) { return static_cast<std::uint32_t>(s.id); }
-std::uint32_t number_of(const ft::NeighborState& s) { return s.step; }
+std::uint32_t number_of(const ft::NeighbourState& s) { return s.step; }
 template <class T>
 std::function<bool(const T&)> numbered_as(std::uint32_t n) {
   return [n](const T& s) { return number_of(s) == n; };
@@ -251,7 +251,7 @@ void check_recreation_keeps_received_samples(int d) {
 TEST(FastddsParticipant, PartitionChangeByRecreationKeepsReceivedSamples) {
   const TestDomain d(9);
   check_recreation_keeps_received_samples<ft::Assignment>(d);
-  check_recreation_keeps_received_samples<ft::NeighborState>(d);
+  check_recreation_keeps_received_samples<ft::NeighbourState>(d);
 }
 
 TEST(FastddsParticipant, KeyedTopicKeepsFiftyInstances) {
@@ -260,11 +260,11 @@ TEST(FastddsParticipant, KeyedTopicKeepsFiftyInstances) {
   auto b = make(d, "keys-b");
   // The per-step topics (best-effort): 50 writers, one key each (agents'
   // state writers) ...
-  std::vector<std::unique_ptr<ft::Writer<ft::NeighborState>>> writers;
-  for (int i = 0; i < 50; ++i) writers.push_back(a->create_writer<ft::NeighborState>());
+  std::vector<std::unique_ptr<ft::Writer<ft::NeighbourState>>> writers;
+  for (int i = 0; i < 50; ++i) writers.push_back(a->create_writer<ft::NeighbourState>());
   // ... and one writer with 50 keys (the world's pattern).
   auto multi = a->create_writer<ft::Control>();
-  auto r = b->create_reader<ft::NeighborState>();
+  auto r = b->create_reader<ft::NeighbourState>();
   auto rc = b->create_reader<ft::Control>();
   ASSERT_TRUE(eventually([&] { return r->matched_writers() == 50 && rc->matched_writers() == 1; }, 10s));
   // The reader must hold all 50 instances at once: a round writes every key,
@@ -282,7 +282,7 @@ TEST(FastddsParticipant, KeyedTopicKeepsFiftyInstances) {
     }
     b->wait_for_data(1s);
     std::this_thread::sleep_for(300ms);
-    std::vector<ft::NeighborState> got;
+    std::vector<ft::NeighbourState> got;
     std::vector<ft::Control> gotc;
     r->take(got);
     rc->take(gotc);
@@ -315,7 +315,7 @@ TEST(FastddsParticipant, KeyedTopicKeepsFiftyInstances) {
 TEST(FastddsParticipant, DefaultConfigBindsOnlyLoopback) {
   const TestDomain d(6);
   auto a = make(d, "bind-check");
-  auto w = a->create_writer<ft::NeighborState>();
+  auto w = a->create_writer<ft::NeighbourState>();
   // Every UDP socket of this process must be bound to 127.0.0.1.
   FILE* f = std::fopen("/proc/net/udp", "r");
   ASSERT_NE(f, nullptr);

@@ -221,8 +221,8 @@ TEST(InProcessParticipant, MatchesAndUnmatchesAreCountedAndAreDiscoveryEvents) {
 TEST(InProcessParticipant, AMatchInsideOneParticipantIsTwoEventsThere) {
   fi::Bus bus;
   fi::InProcessParticipant a(bus, "a");
-  auto w = a.create_writer<ft::NeighborState>();
-  auto r = a.create_reader<ft::NeighborState>();
+  auto w = a.create_writer<ft::NeighbourState>();
+  auto r = a.create_reader<ft::NeighbourState>();
   EXPECT_EQ(events(a), 2u);
   EXPECT_EQ(w->matched_readers(), 1);
 }
@@ -437,9 +437,9 @@ TEST(InProcessParticipant, ConcurrentWritersAndAReaderLoseNothingReliable) {
 TEST(InProcessBus, ListsTheEndpointsAsTheyAreNow) {
   fi::Bus bus;
   fi::InProcessParticipant a(bus, "a"), b(bus, "b");
-  auto w = a.create_writer<ft::NeighborState>({"c0_0"}, "r0_0");
-  auto r = b.create_reader<ft::NeighborState>({"c0_0", "c1_0"}, "r0_0");
-  auto other = b.create_reader<ft::NeighborState>({}, "r1_0");
+  auto w = a.create_writer<ft::NeighbourState>({"c0_0"}, "r0_0");
+  auto r = b.create_reader<ft::NeighbourState>({"c0_0", "c1_0"}, "r0_0");
+  auto other = b.create_reader<ft::NeighbourState>({}, "r1_0");
   w->set_partitions({"c1_0"});
   ASSERT_EQ(bus.writers().size(), 1u);
   const fi::EndpointInfo wi = bus.writers()[0];

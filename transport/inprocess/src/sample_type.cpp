@@ -16,7 +16,7 @@ using namespace transport;
 std::uint64_t instance_key(const JoinRequest& m) { return m.token; }
 std::uint64_t instance_key(const Assignment& m) { return m.token; }
 std::uint64_t instance_key(const Body& m) { return static_cast<std::uint32_t>(m.id); }
-std::uint64_t instance_key(const NeighborState& m) { return static_cast<std::uint32_t>(m.id); }
+std::uint64_t instance_key(const NeighbourState& m) { return static_cast<std::uint32_t>(m.id); }
 std::uint64_t instance_key(const Control& m) { return static_cast<std::uint32_t>(m.id); }
 
 template <class T>
@@ -39,7 +39,7 @@ std::array<SampleType, kTopicCount> table() {
   return types;
 }
 const std::array<SampleType, kTopicCount> kTypes =
-    table<JoinRequest, Assignment, RunConfig, RunStatus, Body, NeighborState, Control, TargetSample, Roster>();
+    table<JoinRequest, Assignment, RunConfig, RunStatus, Body, NeighbourState, Control, TargetSample, Roster>();
 
 }  // namespace
 

@@ -6,7 +6,7 @@
 //   join     read the run's RunConfig, write a JoinRequest, wait for the
 //            Assignment with our token (reliable, transient-local topics);
 //   body     wait for Body(k), our state at step k (best-effort);
-//   state    publish NeighborState(k) in our cell (best-effort);
+//   state    publish NeighbourState(k) in our cell (best-effort);
 //   gather   wait until we hold the step-k state of every in-range neighbour
 //            the world counted for us (Body.expected_neighbours; Single-CoM:
 //            all alive agents);

@@ -20,15 +20,15 @@ class FreshStates {
  public:
   explicit FreshStates(std::int32_t self_id) : self_(self_id) {}
 
-  Fresh offer(const transport::NeighborState& s);
+  Fresh offer(const transport::NeighbourState& s);
   // Forgets states of steps before `oldest_step` (too old to use).
   void forget_before(std::uint32_t oldest_step);
   // Newest state of every sender, by ascending id.
-  const std::map<std::int32_t, transport::NeighborState>& newest() const { return newest_; }
+  const std::map<std::int32_t, transport::NeighbourState>& newest() const { return newest_; }
 
  private:
   std::int32_t self_;
-  std::map<std::int32_t, transport::NeighborState> newest_;
+  std::map<std::int32_t, transport::NeighbourState> newest_;
 };
 
 }  // namespace flocktrack::agent

@@ -37,16 +37,16 @@ class NeighbourInbox {
   void set_step(std::uint32_t k);
   std::uint32_t step() const { return step_; }
 
-  Offer offer(const transport::NeighborState& s);
+  Offer offer(const transport::NeighbourState& s);
 
   // Step-k states by ascending sender id.
-  const std::map<std::int32_t, transport::NeighborState>& current() const { return current_; }
+  const std::map<std::int32_t, transport::NeighbourState>& current() const { return current_; }
 
  private:
   std::int32_t self_;
   std::int32_t flock_size_;
   std::uint32_t step_ = 0;
-  std::map<std::int32_t, transport::NeighborState> current_, next_;
+  std::map<std::int32_t, transport::NeighbourState> current_, next_;
 };
 
 // Anything a sane flock cannot produce: far beyond any scenario's extent or speed.

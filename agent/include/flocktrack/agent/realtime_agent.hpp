@@ -3,7 +3,7 @@
 // (agent_node.hpp), then runs its own loop, driven by the bodies the world
 // publishes at the control rate:
 //   body     take the newest Body (older or repeated ones are ignored);
-//   state    publish NeighborState stamped with the body's step, at once;
+//   state    publish NeighbourState stamped with the body's step, at once;
 //   control  half a control period later (wall clock), compute u_i from the
 //            newest state of every neighbour held that is at most
 //            max_state_age old (simulated time) and within r, and send it.

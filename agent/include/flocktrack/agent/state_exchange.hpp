@@ -23,7 +23,7 @@ namespace flocktrack::agent {
 
 // A state the exchange did not hand out as a neighbour's: who sent it and why not.
 struct RefusedState {
-  transport::NeighborState state;
+  transport::NeighbourState state;
   transport::ParticipantKey sender;
   transport::Ownership why;  // Impostor: another's id; Unknown: an id the roster does not give (yet)
 };
@@ -38,7 +38,7 @@ class StateExchange {
   // Moves the writer and the readers to suit an agent at q (creates them on
   // the first call). Samples already received are kept for take().
   void follow(const Vec& q);
-  void publish(const transport::NeighborState& state);
+  void publish(const transport::NeighbourState& state);
   // Readers that have matched our state writer so far (all writers this
   // exchange had): when it grows, a late reader lacks our open step's state.
   std::uint64_t reader_matches() const;
@@ -52,7 +52,7 @@ class StateExchange {
   // sent to `out`, the rest to `refused`. States from a writer already gone
   // (the backend can no longer tell who it was) are dropped: only repeats of
   // finished steps come from one.
-  void take(std::vector<transport::NeighborState>& out, std::vector<RefusedState>& refused);
+  void take(std::vector<transport::NeighbourState>& out, std::vector<RefusedState>& refused);
 
   // Recreates every reader with its subtopic and partitions (samples already
   // received are kept): fresh endpoints are announced afresh, for when a
@@ -62,8 +62,8 @@ class StateExchange {
   std::size_t reader_count() const { return readers_.size(); }
 
  private:
-  using StateWriter = transport::Writer<transport::NeighborState>;
-  using StateReader = transport::Reader<transport::NeighborState>;
+  using StateWriter = transport::Writer<transport::NeighbourState>;
+  using StateReader = transport::Reader<transport::NeighbourState>;
 
   transport::Participant& participant_;
   CellScheme cells_;
@@ -74,9 +74,9 @@ class StateExchange {
   std::uint64_t matches_of_replaced_writers_ = 0;
   std::map<std::string, std::unique_ptr<StateReader>> readers_;  // by region subtopic
   Interest interest_;
-  std::vector<transport::NeighborState> kept_;  // taken from readers that were closed
+  std::vector<transport::NeighbourState> kept_;  // taken from readers that were closed
   std::vector<transport::ParticipantKey> kept_senders_;
-  std::vector<transport::NeighborState> taken_;
+  std::vector<transport::NeighbourState> taken_;
   std::vector<transport::ParticipantKey> taken_senders_;
 
   const transport::ParticipantKey world_;

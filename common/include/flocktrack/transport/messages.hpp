@@ -83,7 +83,7 @@ struct Body {
 // agent -> agents in range: the state it used for `step`. Law consensus adds
 // its consensus share (common/.../com_consensus.hpp): z_i(k) of the flock's
 // CoM and its α-degree |N_i(k)|; the other laws leave them zero.
-struct NeighborState {
+struct NeighbourState {
   std::int32_t id = -1;
   std::uint32_t step = 0;
   Vec3 q{};
@@ -95,7 +95,7 @@ struct NeighborState {
 
 // What an agent's transport did during one step, reported to the world.
 struct StepLoad {
-  std::uint32_t state_rx_samples = 0;   // distinct NeighborState samples received (not repeats of one held)
+  std::uint32_t state_rx_samples = 0;   // distinct NeighbourState samples received (not repeats of one held)
   std::uint32_t state_rx_in_range = 0;  // ... of which within r (used)
   std::uint64_t rx_bytes = 0;           // serialized payload bytes, all topics
   std::uint32_t tx_samples = 0;         // all topics

@@ -15,7 +15,7 @@ std::uint64_t serialized_size(const Assignment& m);
 std::uint64_t serialized_size(const RunConfig& m);
 std::uint64_t serialized_size(const RunStatus& m);
 std::uint64_t serialized_size(const Body& m);
-std::uint64_t serialized_size(const NeighborState& m);
+std::uint64_t serialized_size(const NeighbourState& m);
 std::uint64_t serialized_size(const Control& m);
 std::uint64_t serialized_size(const TargetSample& m);
 std::uint64_t serialized_size(const Roster& m);

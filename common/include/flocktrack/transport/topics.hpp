@@ -45,22 +45,22 @@ struct TopicTraits;
 // once a keep-last history is full), which was most of the datagrams and
 // CPU of a step. Lock-step repairs losses itself: the nodes repeat what an
 // open step still lacks (agent_node.hpp, world_node.hpp).
-//               type           id          DDS topic name   rel.   t-local depth keyed
-FLOCKTRACK_TOPIC(JoinRequest,   Join,       "ft_join",       true,  true,   1,    true)   // key: token
-FLOCKTRACK_TOPIC(Assignment,    Assignment, "ft_assignment", true,  true,   1,    true)   // key: token
-FLOCKTRACK_TOPIC(RunConfig,     Config,     "ft_config",     true,  true,   1,    false)
-FLOCKTRACK_TOPIC(RunStatus,     Status,     "ft_status",     true,  true,   1,    false)
-FLOCKTRACK_TOPIC(Body,          Body,       "ft_body",       false, false,  2,    true)   // key: id
-FLOCKTRACK_TOPIC(NeighborState, State,      "ft_state",      false, false,  2,    true)   // key: id
-FLOCKTRACK_TOPIC(Control,       Control,    "ft_control",    false, false,  4,    true)   // key: id
+//               type            id          DDS topic name   rel.   t-local depth keyed
+FLOCKTRACK_TOPIC(JoinRequest,    Join,       "ft_join",       true,  true,   1,    true)   // key: token
+FLOCKTRACK_TOPIC(Assignment,     Assignment, "ft_assignment", true,  true,   1,    true)   // key: token
+FLOCKTRACK_TOPIC(RunConfig,      Config,     "ft_config",     true,  true,   1,    false)
+FLOCKTRACK_TOPIC(RunStatus,      Status,     "ft_status",     true,  true,   1,    false)
+FLOCKTRACK_TOPIC(Body,           Body,       "ft_body",       false, false,  2,    true)   // key: id
+FLOCKTRACK_TOPIC(NeighbourState, State,      "ft_state",      false, false,  2,    true)   // key: id
+FLOCKTRACK_TOPIC(Control,        Control,    "ft_control",    false, false,  4,    true)   // key: id
 // An external target source writes ahead of the world by at most 32 steps
 // (it reads the world's RunStatus step), so a reliable, transient-local
 // history of 64 holds every sample the world has not taken yet, also for a
 // world reader that matched after the write.
-FLOCKTRACK_TOPIC(TargetSample,  Target,     "ft_target",     true,  true,   64,   false)
+FLOCKTRACK_TOPIC(TargetSample,   Target,     "ft_target",     true,  true,   64,   false)
 // Written once when the flock is complete (lock-step) or as agents join (real
 // time); an agent that matches late still gets the newest.
-FLOCKTRACK_TOPIC(Roster,        Roster,     "ft_roster",     true,  true,   1,    false)
+FLOCKTRACK_TOPIC(Roster,         Roster,     "ft_roster",     true,  true,   1,    false)
 #undef FLOCKTRACK_TOPIC
 
 std::string_view topic_name(Topic topic);
