@@ -1,7 +1,7 @@
 # flocktrack::engine — the flock's physics and the in-process engine
 # (Simulation), shared by `flocktrack sim` and the distributed world; no
 # transport, so whatever runs the engine alone links no DDS.
-add_library(flocktrack_engine src/simulation.cpp)
+add_library(flocktrack_engine src/simulation.cpp src/join_placement.cpp)
 add_library(flocktrack::engine ALIAS flocktrack_engine)
 target_include_directories(flocktrack_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(flocktrack_engine

@@ -60,7 +60,8 @@ class Session {
   int run() {
     Wait w = receive_config();
     if (w == Wait::Ready) w = join();
-    for (std::uint32_t k = 0; w == Wait::Ready; ++k) {
+    // k_ after await_body: a late joiner's first body is of the step it joins at.
+    for (std::uint32_t k = 0; w == Wait::Ready; k = k_ + 1) {
       w = await_body(k);
       if (w != Wait::Ready) break;
       publish_state();
@@ -149,6 +150,7 @@ class Session {
         },
         Clock::time_point::max(), "the body of step " + std::to_string(k));
     if (w != Wait::Ready) return w;
+    inbox_->set_step(k_);  // k, or a late joiner's first step
     const auto now = Clock::now();
     if (k > 0) step_time_.record(now - body_at_);
     body_at_ = now;
@@ -311,7 +313,8 @@ class Session {
         return fail("the world aborted the run" + (s.reason.empty() ? std::string() : ": " + s.reason));
       // In lock-step the world cannot pass step k_ + 1 (or end) without this
       // agent's control of step k_ unless it dropped this agent.
-      if (id_ >= 0 && (s.step > k_ + 1 || (s.phase == RunPhase::Done && s.step > k_)))
+      // (Before its first body an agent that joins late is behind the world's step.)
+      if (id_ >= 0 && any_body_ && (s.step > k_ + 1 || (s.phase == RunPhase::Done && s.step > k_)))
         return fail("the world dropped this agent at step " + std::to_string(k_) + " (it went on to step " +
                     std::to_string(s.step) + " without it); exiting");
       if (s.phase != RunPhase::Running) ended_ = true;
@@ -331,7 +334,8 @@ class Session {
       for (std::size_t i = 0; i < bodies_.size(); ++i) {
         const Body& b = bodies_[i];
         if (body_senders_[i] != world_) continue;  // only the world moves us
-        if (b.id != id_ || b.step != k_) continue;  // repeats of older steps
+        // Repeats of older steps; the first body may be of any step (a late joiner's).
+        if (b.id != id_ || (any_body_ && b.step != k_)) continue;
         // A body the world cannot have sent: a huge expected_neighbours would wait forever.
         if (!plausible(b.q) || !plausible(b.p) || !plausible(b.target_q) || !plausible(b.target_p) || !plausible(b.cell_origin) ||
             b.expected_neighbours < 0 || b.expected_neighbours >= static_cast<std::int32_t>(config_.agents) ||
@@ -341,6 +345,9 @@ class Session {
         // A second Body(k) is a repeat, or a revision after a neighbour was dropped.
         body_ = b;
         have_body_ = true;
+        if (!any_body_ && b.step != k_) spdlog::info("agent {}: joins the running flock at step {}", id_, b.step);
+        k_ = b.step;
+        any_body_ = true;
       }
     }
     // No state before the roster: until it comes they wait in the readers.
@@ -481,6 +488,7 @@ class Session {
 
   Body body_;
   bool have_body_ = false;
+  bool any_body_ = false;  // a body came this run: from then on k_ is the world's step
   AgentState self_;
   NeighbourState state_;
   Control control_;

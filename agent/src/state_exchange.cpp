@@ -13,6 +13,10 @@ StateExchange::StateExchange(transport::Participant& participant, double r, Cell
     : participant_(participant), cells_(cells), everyone_(everyone), subscription_(r, cells), world_(world),
       run_id_(run_id), max_ids_(max_ids), roster_reader_(participant.create_reader<transport::Roster>()) {}
 
+bool StateExchange::not_yet_named(int id) const {
+  return id >= 0 && id < max_ids_ && (!owners_ || id >= owners_->size());
+}
+
 bool StateExchange::update_roster() {
   rosters_.clear();
   roster_senders_.clear();
@@ -100,9 +104,16 @@ void StateExchange::take(std::vector<NeighbourState>& out, std::vector<RefusedSt
   for (std::size_t i = 0; i < taken_.size(); ++i) {
     const ParticipantKey& sender = taken_senders_[i];
     if (sender == ParticipantKey{}) continue;
-    const Ownership o = owners_ ? owners_->check(taken_[i].id, sender) : Ownership::Unknown;
-    if (o == Ownership::Owner) out.push_back(taken_[i]);
-    else refused.push_back({taken_[i], sender, o});
+    const NeighbourState& s = taken_[i];
+    const Ownership o = owners_ ? owners_->check(s.id, sender) : Ownership::Unknown;
+    if (o == Ownership::Owner) {
+      out.push_back(s);
+    } else if (o == Ownership::Unknown && not_yet_named(s.id) && kept_.size() < kMaxHeld) {
+      kept_.push_back(s);  // a joiner the world's next roster will name: judged then
+      kept_senders_.push_back(sender);
+    } else {
+      refused.push_back({s, sender, o});
+    }
   }
   taken_.clear();
   taken_senders_.clear();

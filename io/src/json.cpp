@@ -35,6 +35,12 @@ std::string JsonObject::format_number(double v) {
 }
 
 JsonObject& JsonObject::number(const std::string& key, double value) { return raw(key, format_number(value)); }
+
+JsonObject& JsonObject::integers(const std::string& key, const std::vector<int>& values) {
+  std::string json = "[";
+  for (std::size_t i = 0; i < values.size(); ++i) json += (i ? ", " : "") + std::to_string(values[i]);
+  return raw(key, json + "]");
+}
 JsonObject& JsonObject::integer(const std::string& key, std::int64_t value) { return raw(key, std::to_string(value)); }
 JsonObject& JsonObject::optional_integer(const std::string& key, std::optional<std::int64_t> value) {
   return raw(key, value ? std::to_string(*value) : "null");

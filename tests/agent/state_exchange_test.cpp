@@ -186,7 +186,7 @@ TEST(StateExchange, AStateForAnotherParticipantsIdIsRefusedAsAnImpostors) {
   b.follow(Vec(5, 1, 0));
   r.follow(Vec(5, 1, 0));
   r.publish(state(1, 0, Vec(6, 1, 0)));  // claims to be id 1
-  r.publish(state(7, 0, Vec(6, 1, 0)));  // an id the world gave no one
+  r.publish(state(12, 0, Vec(6, 1, 0)));  // an id past the flock's (max_ids 10)
   b.publish(state(1, 0, Vec(5, 1, 0)));
   ASSERT_TRUE(a.update_roster());
   std::vector<ft::NeighbourState> got;
@@ -218,8 +218,7 @@ TEST(StateExchange, BeforeTheRosterNothingIsHandedOutAndARosterFromAnyoneButTheW
   std::vector<fa::RefusedState> refused;
   a.take(got, refused);
   EXPECT_TRUE(got.empty());
-  ASSERT_EQ(refused.size(), 1u);  // a caller that has no roster takes nothing (agent_node.cpp)
-  EXPECT_EQ(refused[0].why, ft::Ownership::Unknown);
+  EXPECT_TRUE(refused.empty());  // held: no roster names id 1 yet
   // The world's roster: b's next state counts.
   ft::IdOwners owners;
   owners.assign(0, pa.key());
@@ -228,11 +227,40 @@ TEST(StateExchange, BeforeTheRosterNothingIsHandedOutAndARosterFromAnyoneButTheW
   roster->write(owners.to_roster(kRun));
   b.publish(state(1, 1, Vec(5, 1, 0)));
   ASSERT_TRUE(a.update_roster());
-  refused.clear();
+  a.take(got, refused);
+  ASSERT_EQ(got.size(), 2u);  // the held state of step 0, then step 1
+  EXPECT_EQ(got[0].step, 0u);
+  EXPECT_EQ(got[1].step, 1u);
+  EXPECT_TRUE(refused.empty());
+}
+
+// A late joiner's state can come before the roster that names it: it is
+// held, and judged once the roster does (handed out if from the joiner).
+TEST(StateExchange, AJoinersStateWaitsForTheRosterThatNamesIt) {
+  Bus bus;
+  InProcessParticipant pa(bus, "a"), joiner(bus, "joiner"), rogue(bus, "rogue");
+  World world(bus, {&pa});  // only id 0 so far
+  fa::StateExchange a = exchange(pa, world), j = exchange(joiner, world), r = exchange(rogue, world);
+  a.follow(Vec(1, 1, 0));
+  j.follow(Vec(5, 1, 0));
+  r.follow(Vec(5, 1, 0));
+  j.publish(state(1, 4, Vec(5, 1, 0)));
+  r.publish(state(1, 4, Vec(6, 1, 0)));  // the rogue got there first, under the same id
+  ASSERT_TRUE(a.update_roster());
+  std::vector<ft::NeighbourState> got;
+  std::vector<fa::RefusedState> refused;
+  a.take(got, refused);
+  EXPECT_TRUE(got.empty());
+  EXPECT_TRUE(refused.empty());
+  world.owners.assign(1, joiner.key());
+  world.roster->write(world.owners.to_roster(kRun));
+  ASSERT_TRUE(a.update_roster());
   a.take(got, refused);
   ASSERT_EQ(got.size(), 1u);
-  EXPECT_EQ(got[0].step, 1u);
-  EXPECT_TRUE(refused.empty());
+  EXPECT_EQ(got[0].q[0], 5.0);
+  ASSERT_EQ(refused.size(), 1u);
+  EXPECT_EQ(refused[0].why, ft::Ownership::Impostor);
+  EXPECT_EQ(refused[0].sender, rogue.key());
 }
 
 TEST(StateExchange, ARosterOfTheWorldsThatDoesNotParseIsAnError) {

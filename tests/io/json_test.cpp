@@ -25,6 +25,12 @@ TEST(Json, DumpInOrder) {
             "}\n");
 }
 
+TEST(Json, IntegersAreAList) {
+  JsonObject j;
+  j.integers("none", {}).integers("ids", {3, -1, 120});
+  EXPECT_EQ(j.compact(), "{\"none\": [], \"ids\": [3, -1, 120]}");
+}
+
 TEST(Json, NonFiniteIsNull) {
   EXPECT_EQ(JsonObject::format_number(std::numeric_limits<double>::quiet_NaN()), "null");
   EXPECT_EQ(JsonObject::format_number(std::numeric_limits<double>::infinity()), "null");

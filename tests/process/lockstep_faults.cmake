@@ -1,5 +1,5 @@
 # Lock-step under faults (real processes, real DDS): starved and paused
-# agents, a killed agent, UDP loss, a late joiner, orphans of a killed
+# agents, a killed agent, UDP loss, a late joiner, --join, orphans of a killed
 # launcher or world, a dropped remote agent coming back, a foreign world on
 # the domain. Domains 67..79, no other test uses them; tests that share one
 # never run at once (RESOURCE_LOCK dds). include()d at the end of
@@ -22,6 +22,9 @@ foreach(b IN LISTS FLOCKTRACK_BACKENDS)
   # 10% of every UDP datagram dropped (issue 13), in a network namespace of the test's own (needs iptables).
   flocktrack_process_test(process.faults.loss.${b} lockstep_loss.sh process 1500 ${loss} ${b} 20 200 0.10)
   flocktrack_process_test(process.faults.late_joiner.${b} late_joiner.sh process 900 ${late} ${b} 20 200 8)
+  # --join K@T in lock-step: bit-identical to flocktrack sim --join (Single-CoM: every agent hears the joiners).
+  flocktrack_process_test(process.faults.join.${b} lockstep_join.sh process 600 ${late} ${b} multi 20 300 3 0.3)
+  flocktrack_process_test(process.faults.join_single.${b} lockstep_join.sh process 600 ${late} ${b} single 12 300 2 0.25)
   # Fast DDS with its discovery server, so that the server is checked too.
   flocktrack_process_test(process.faults.launcher_killed.${b} launcher_killed.sh process 900 ${orphans} ${b} 30 server)
   flocktrack_process_test(process.faults.world_killed.${b} world_killed.sh process 600 ${silent} ${b} 4)

@@ -4,20 +4,12 @@
 # places them at the flock's rear (logged with the step, at or after T),
 # takes their controls, and the run completes with AGENTS + K agents;
 # summary.json lists them in `joined` (launcher) and `joined_late` (world),
-# final_state.csv has AGENTS + K rows. In lock-step --join is refused (exit 2).
+# final_state.csv has AGENTS + K rows. (Lock-step joins: lockstep_join.sh.)
 # usage: realtime_join.sh DOMAIN DDS [AGENTS] [STEPS] [K] [T]
 source "$(dirname "$0")/faults_lib.sh"
 DOMAIN=$1 DDS=$2 AGENTS=${3:-20} STEPS=${4:-600} K=${5:-2} T=${6:-0.2}
 fresh_work
 trap cleanup_owned EXIT
-
-set +e
-"$BIN/flocktrack" run --scenario "$SRC/scenarios/sine.pbtxt" --agents "$AGENTS" --steps "$STEPS" --domain "$DOMAIN" \
-  --out "$WORK/lockstep" --join "$K@$T" > "$WORK/lockstep.txt" 2>&1
-rc=$?
-set -e
-[ "$rc" = 2 ] && grep -q "join works in --mode realtime only" "$WORK/lockstep.txt" ||
-  fail "lock-step --join: exit $rc, $(cat "$WORK/lockstep.txt")"
 
 run=$WORK/run
 launch_and_wait "$run" "$AGENTS" --law multi --steps "$STEPS" --domain "$DOMAIN" --dds "$DDS" "${RT[@]}" --join "$K@$T"
@@ -38,5 +30,4 @@ for id in $(seq "$AGENTS" $((AGENTS + K - 1))); do
 done
 grep -q "starting $K joining agents at step" "$WORK/launcher.txt" || fail "launcher: $(tail -3 "$WORK/launcher.txt")"
 echo "PASS: $DDS real-time, $AGENTS agents, $K joined at t = $T s (ids $want; $(grep -c 'joined late' "$run/logs/world.log")" \
-  "placed at the rear, each sent controls), run completed with $(json "$S" "d['agents_final']") agents;" \
-  "lock-step --join refused with exit 2"
+  "placed at the rear, each sent controls), run completed with $(json "$S" "d['agents_final']") agents"

@@ -26,4 +26,22 @@ set +e; "$BIN/flocktrack" run --scenario "$SRC/scenarios/sine.pbtxt" --agents 3 
 grep -q -- "--wave must be in \[0, 10000\], got -1" "$WORK/err4.txt" || fail "--wave message: $(cat "$WORK/err4.txt")"
 ! grep -qE "logs in|started" "$WORK/err4.txt" || fail "--wave -1: the launcher started the run: $(cat "$WORK/err4.txt")"
 [ ! -e "$WORK/run4" ] || fail "--wave -1: the launcher created the run folder (started processes?)"
-echo "PASS: bad scenario, unknown vendor, --join-timeout 0 and --wave -1 exit 2 before any process starts"
+# --join: checked before anything starts, in the launcher and in sim alike.
+expect_join_error() {  # expect_join_error MESSAGE ARGS...: exit 2, MESSAGE on stderr, no run folder
+  local msg=$1 rc
+  shift
+  rm -rf "$WORK/run5"
+  set +e; "$BIN/flocktrack" "$@" --scenario "$SRC/scenarios/sine.pbtxt" --agents 3 --out "$WORK/run5" 2> "$WORK/err5.txt"; rc=$?; set -e
+  [ "$rc" = 2 ] || fail "$*: exit $rc, expected 2"
+  grep -qF -- "$msg" "$WORK/err5.txt" || fail "$*: message: $(cat "$WORK/err5.txt")"
+  [ ! -e "$WORK/run5" ] || fail "$*: the run folder was created"
+}
+for cmd in run sim; do
+  expect_join_error "K must be 1.." $cmd --join 0@0.1
+  expect_join_error "T must be within the run" $cmd --join 2@99 --steps 300
+  expect_join_error "T must be > 0" $cmd --join 2@0
+  expect_join_error "takes K@T" $cmd --join 2
+  expect_join_error "law consensus" $cmd --join 2@0.1 --law consensus
+  expect_join_error "T falls after the run's last step" $cmd --join 2@0.5995 --steps 300
+done
+echo "PASS: bad scenario, unknown vendor, --join-timeout 0, --wave -1 and bad --join exit 2 before any process starts"

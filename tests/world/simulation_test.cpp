@@ -12,6 +12,7 @@
 #include "flocktrack/common/initial_state.hpp"
 #include "flocktrack/common/run_model.hpp"
 #include "flocktrack/io/scenario.hpp"
+#include "flocktrack/world/join_placement.hpp"
 #include "test_files.hpp"
 
 namespace flocktrack::world {
@@ -125,6 +126,55 @@ TEST(Simulation, RemoveAgent) {
   EXPECT_EQ(sim.agents().size(), 7u);
   sim.step();
   EXPECT_EQ(sim.agents().size(), 7u);
+}
+
+// Joiners enter at the flock's rear, side by side, as rear_join_state says
+// for the flock as it stands (not with each other), and step with it.
+TEST(Simulation, AddAgentsPutsJoinersAtTheRearAndTheyStepWithTheFlock) {
+  const RunModel s = tiny();
+  Simulation sim(s, Law::MultiCom, initial_of(s));
+  for (int k = 0; k < 10; ++k) sim.step();
+  const std::vector<AgentState> before(sim.agents().begin(), sim.agents().end());
+  const std::vector<int> ids{8, 9, 10};
+  const std::vector<AgentState> joiners = sim.add_agents(ids);
+  ASSERT_EQ(joiners.size(), 3u);
+  ASSERT_EQ(sim.agents().size(), 11u);
+  for (int j = 0; j < 3; ++j) {
+    const AgentState want = rear_join_state(before, sim.target_now(), s.params.d, ids[j], j);
+    EXPECT_EQ(joiners[j].id, ids[j]);
+    EXPECT_EQ(sim.agents()[8 + j].id, ids[j]);
+    EXPECT_EQ(sim.agents()[8 + j].q, want.q);
+    EXPECT_EQ(sim.agents()[8 + j].p, want.p);
+  }
+  EXPECT_EQ(sim.neighbours().agents(), 11u);
+  EXPECT_EQ(sim.step_index(), 10);  // a join is not a step
+  sim.step();
+  EXPECT_EQ(sim.agents().size(), 11u);
+  EXPECT_NE(sim.agents()[8].q, joiners[0].q);  // it moved
+}
+
+TEST(Simulation, AddAgentsRefusesIdsOutOfOrderAndLawConsensus) {
+  const RunModel s = tiny();
+  Simulation sim(s, Law::MultiCom, initial_of(s));
+  EXPECT_THROW(sim.add_agents(std::vector<int>{7}), std::invalid_argument);  // not above the flock's 0..7
+  EXPECT_THROW(sim.add_agents(std::vector<int>{9, 8}), std::invalid_argument);
+  EXPECT_EQ(sim.agents().size(), 8u);  // refused whole
+  Simulation consensus(s, Law::Consensus, initial_of(s));
+  EXPECT_THROW(consensus.add_agents(std::vector<int>{8}), std::invalid_argument);
+}
+
+// The step a join (or any launcher fault) at time t happens: the first k with k·dt >= t.
+TEST(FirstStepAt, IsTheFirstStepAtOrAfterT) {
+  EXPECT_EQ(first_step_at(0.3, 0.002), 150);
+  EXPECT_EQ(first_step_at(0.3001, 0.002), 151);
+  EXPECT_EQ(first_step_at(0.0, 0.002), 0);
+  EXPECT_EQ(first_step_at(-1.0, 0.002), 0);
+  for (const double t : {0.1, 0.2, 0.25, 0.7, 1.234, 8.5}) {
+    const int k = first_step_at(t, 0.002);
+    EXPECT_GE(k * 0.002, t) << t;  // the launcher's own comparison
+    EXPECT_LT((k - 1) * 0.002, t) << t;
+  }
+  EXPECT_THROW(first_step_at(1.0, 0.0), std::invalid_argument);
 }
 
 TEST(Simulation, RejectsBadInput) {

@@ -65,8 +65,9 @@ void declare_options(io::CommandLine& cl) {
       .option("max-state-age", "MS", "realtime: agents use no neighbour state older than this (simulated ms)", "100")
       .option("kill", "K@T", "SIGKILL K agents (the highest ids) at simulated time T seconds")
       .option("join", "K@T",
-              "realtime: start K more agent processes at simulated time T s; the world gives them "
-              "the next ids and places them at the flock's rear")
+              "start K more agent processes at simulated time T s; the world gives them the next ids and "
+              "places them at the flock's rear (lock-step: at the first step at or after T, equal to "
+              "`flocktrack sim --join K@T`; not with law consensus)")
       .option("pause", "K@T,D", "SIGSTOP K agents (the highest ids not killed) at simulated time T for D wall seconds")
       .option("loss", "P",
               "drop P (0..1) of every UDP datagram, in a network namespace the launcher creates "
@@ -198,16 +199,20 @@ void read_mode(const io::CommandLine& cl, RunPlan& plan) {
                                                  "--control-hz", cl.get("control-hz")});
 }
 
-// --join K@T: real time only; the world gives the K joiners the next ids.
+// --join K@T: the world gives the K joiners the next ids and places them at
+// the flock's rear; in lock-step at the first step at or after T, which it
+// waits for them at (as `flocktrack sim --join K@T` does).
 void read_join(const io::CommandLine& cl, RunPlan& plan, double end_s) {
   const auto j = cl.get_optional("join");
   if (!j) return;
-  if (!plan.realtime())
-    throw io::UsageError(
-        "--join works in --mode realtime only: a lock-step run must equal flocktrack sim bit "
-        "for bit, and sim has no joins (docs/realtime.md)");
   plan.join_fault = parse_fault("join", *j, false, 10000 - plan.agents, " (at most 10000 agents in all)", end_s);
   if (plan.join_fault->at_s <= 0.0) throw io::UsageError("--join " + *j + ": T must be > 0 (at 0, use --agents)");
+  if (!plan.realtime()) {
+    if (parse_law(plan.law) == Law::Consensus) throw io::UsageError("--join: law consensus does not model joins");
+    const int step = world::first_step_at(plan.join_fault->at_s, plan.scenario.dt);
+    if (step >= plan.scenario.steps) throw io::UsageError("--join " + *j + ": T falls after the run's last step");
+    plan.world_args.insert(plan.world_args.end(), {"--join-step", std::to_string(step)});
+  }
   plan.late = plan.join_fault->count;
   if (const std::string e = transport::domain_ports::plan_error(plan.domain, plan.agents + plan.late + 10); !e.empty())
     throw io::UsageError(e);

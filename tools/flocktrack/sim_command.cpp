@@ -11,7 +11,9 @@
 #include "flocktrack/io/run_recorder.hpp"
 #include "flocktrack/io/scenario.hpp"
 #include "flocktrack/io/state_csv.hpp"
+#include "flocktrack/world/join_placement.hpp"
 #include "flocktrack/world/simulation.hpp"
+#include "launcher_faults.hpp"
 #include "progress.hpp"
 
 namespace flocktrack::cli {
@@ -23,6 +25,8 @@ struct SimSetup {
   std::vector<AgentState> initial;
   std::filesystem::path out;
   int snapshot_every = 50;
+  // --join K@T: K agents (ids n..n+K-1) join at the rear at step join_step.
+  int join_count = 0, join_step = -1;
 };
 
 // Throws io::UsageError, io::ScenarioError or io::CsvError.
@@ -40,6 +44,9 @@ SimSetup parse_sim_args(int argc, const char* const* argv, bool& help_shown) {
       .option("initial", "FILE.csv", "start from this state (id,qx,qy[,qz],px,py[,pz]) instead of the seed")
       .option("steps", "K", "stop after K steps (default: the scenario's duration)")
       .option("snapshot-every", "K", "write every agent's state every K steps (0: first and last only)", "50")
+      .option("join", "K@T",
+              "K agents join the running flock at simulated time T (at its rear, as `flocktrack run --join` "
+              "places them; not with law consensus)")
       .option("out", "DIR", "output folder (default: out/sim-<scenario>-<law>)");
   help_shown = !cl.parse(argc, argv);
   SimSetup s;
@@ -73,6 +80,15 @@ SimSetup parse_sim_args(int argc, const char* const* argv, bool& help_shown) {
     io::check_initial_density(s.scenario);
     s.initial = random_initial_state(s.scenario.agents, s.scenario.dimensions, s.scenario.seed, s.scenario.box_lo,
                                      s.scenario.box_hi);
+  }
+  if (auto j = cl.get_optional("join")) {
+    if (s.law == Law::Consensus) throw io::UsageError("--join does not work with law consensus (not modelled)");
+    const Fault f = parse_fault("join", *j, false, 10000, " (at most 10000 joiners)", s.scenario.steps * s.scenario.dt);
+    if (f.at_s <= 0.0) throw io::UsageError("--join " + *j + ": T must be > 0 (at 0, use --agents)");
+    s.join_count = f.count;
+    s.join_step = world::first_step_at(f.at_s, s.scenario.dt);
+    if (s.join_step >= s.scenario.steps)
+      throw io::UsageError("--join " + *j + ": T falls after the run's last step");
   }
   s.out = cl.get_optional("out").value_or("out/sim-" + s.scenario.name + "-" + std::string(law_name(s.law)));
   return s;
@@ -115,7 +131,10 @@ int sim_command(int argc, const char* const* argv) {
     recorder.record_initial(sim->agents(), sim->metrics());
 
     Progress progress(setup.scenario.steps);
+    std::vector<int> joiners;
+    for (int j = 0; j < setup.join_count; ++j) joiners.push_back(setup.scenario.agents + j);
     for (int k = 1; k <= setup.scenario.steps; ++k) {
+      if (k - 1 == setup.join_step) sim->add_agents(joiners);
       try {
         sim->step();
       } catch (const world::StateDiverged& e) {
@@ -127,6 +146,7 @@ int sim_command(int argc, const char* const* argv) {
     }
     progress.finish();
     const double wall_s = wall();
+    if (setup.join_count > 0) recorder.summary_extras().integers("joined_late", joiners);
     recorder.finish(sim->agents(), true, "", wall_s);
     std::cout << "flocktrack sim: " << setup.scenario.steps << " steps of " << setup.scenario.agents << " agents ("
               << law_name(setup.law) << ") in " << wall_s << " s -> " << setup.out.string() << "\n";

@@ -59,9 +59,12 @@ void declare_options(io::CommandLine& cl) {
               "50")
       .option("time-scale", "S", "realtime: simulated seconds per wall second (0.1: ten times slower)", "1")
       .option("late-joins", "K",
-              "realtime: admit up to K more agents once the run has started (they start at the "
-              "flock's rear); lock-step refuses late joins",
+              "admit K more agents once the run has started (they start at the flock's rear): in real time "
+              "up to K whenever they come; in lock-step exactly K at --join-step",
               "0")
+      .option("join-step", "S",
+              "lockstep with --late-joins K: step S waits for the K joiners (as `flocktrack sim --join K@T` "
+              "with S the first step at or after T)")
       .flag("target-from-topic",
             "lockstep: take the target's state from the ft_target topic (written by another "
             "program, e.g. `flocktrack target`) instead of the scenario's motion")
@@ -110,6 +113,19 @@ void read_world_options(const io::CommandLine& cl, world::WorldOptions& options)
   options.progress_lines = cl.flag_set("progress");
 }
 
+// Lock-step joins: exactly --late-joins K at --join-step S, so that the run
+// can equal `flocktrack sim --join`.
+void read_lockstep_joins(const io::CommandLine& cl, WorldRun& run) {
+  const int k = run.realtime.late_joins;
+  run.realtime.late_joins = 0;
+  if (k == 0 && !cl.has("join-step")) return;
+  if (k == 0 || !cl.has("join-step"))
+    throw io::UsageError("lock-step joins need both --late-joins K (>= 1) and --join-step S");
+  if (run.options.law == Law::Consensus) throw io::UsageError("--late-joins: law consensus does not model joins");
+  run.options.late_joins = k;
+  run.options.join_step = static_cast<int>(cl.get_int("join-step", 1, run.scenario.steps - 1));
+}
+
 // --mode and the options that belong to one mode only (refused in the other).
 void read_mode_options(const io::CommandLine& cl, WorldRun& run) {
   const std::string mode = cl.get("mode");
@@ -125,11 +141,11 @@ void read_mode_options(const io::CommandLine& cl, WorldRun& run) {
   if (!(run.realtime.time_scale > 0.0 && run.realtime.time_scale <= 1000.0))
     throw io::UsageError("--time-scale must be > 0 and <= 1000, got " + cl.get("time-scale"));
   run.realtime.late_joins = static_cast<int>(cl.get_int("late-joins", 0, 10000));
-  if (run.realtime.late_joins > 0 && !run.realtime_mode)
-    throw io::UsageError(
-        "--late-joins works in --mode realtime only: a lock-step run is checked bit for bit "
-        "against flocktrack sim, which has no joins");
-  if (!run.realtime_mode) return;
+  if (!run.realtime_mode) {
+    read_lockstep_joins(cl, run);
+    return;
+  }
+  if (cl.has("join-step")) throw io::UsageError("--join-step works in --mode lockstep only");
   try {
     world::body_every_steps(run.realtime.control_hz, run.scenario.dt);
   } catch (const std::invalid_argument& e) {

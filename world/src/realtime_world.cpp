@@ -35,32 +35,6 @@ int body_every_steps(double control_hz, double dt) {
   return static_cast<int>(whole);
 }
 
-AgentState rear_join_state(std::span<const AgentState> flock, const TargetState& target, double spacing, int id,
-                           int slot) {
-  if (flock.empty()) throw std::invalid_argument("rear_join_state: an empty flock has no rear");
-  Vec centre = Vec::Zero(), velocity = Vec::Zero();
-  for (const AgentState& a : flock) {
-    centre += a.q;
-    velocity += a.p;
-  }
-  centre /= static_cast<double>(flock.size());
-  velocity /= static_cast<double>(flock.size());
-  constexpr double kAtRest = 1e-9;  // m/s
-  Vec heading = velocity.norm() > kAtRest ? velocity : target.p.norm() > kAtRest ? target.p : Vec(1.0, 0.0, 0.0);
-  heading.normalize();
-  Vec side(-heading.y(), heading.x(), 0.0);
-  if (side.norm() < 1e-9) side = Vec(0.0, 1.0, 0.0);
-  side.normalize();
-  double rear = 0.0;  // how far the rearmost agent is behind the centre
-  for (const AgentState& a : flock) rear = std::max(rear, -(a.q - centre).dot(heading));
-  const int offset = slot == 0 ? 0 : (slot % 2 == 1 ? (slot + 1) / 2 : -(slot / 2));
-  AgentState s;
-  s.id = id;
-  s.q = centre - heading * (rear + spacing) + side * (offset * spacing);
-  s.p = velocity;
-  return s;
-}
-
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -511,14 +485,9 @@ class RealtimeSession {
     extras.integer("controls_from_impostors", impostor_controls_);
     extras.raw("world_lag_ms_p95", optional_number(lag_.percentile(0.95)));
     extras.raw("world_lag_ms_max", optional_number(lag_.percentile(1.0)));
-    std::string dropped_json = "[";
-    for (std::size_t i = 0; i < dropped_.size(); ++i) dropped_json += (i ? ", " : "") + std::to_string(dropped_[i]);
-    extras.raw("dropped_agents", dropped_json + "]");
+    extras.integers("dropped_agents", dropped_);
     extras.integer("agents_final", static_cast<std::int64_t>(sim_->agents().size()));
-    std::string joined_json = "[";
-    for (std::size_t i = 0; i < joined_late_.size(); ++i)
-      joined_json += (i ? ", " : "") + std::to_string(joined_late_[i]);
-    extras.raw("joined_late", joined_json + "]");
+    extras.integers("joined_late", joined_late_);
     extras.integer("join_requests_refused", static_cast<std::int64_t>(refused_.size()));
     extras.number("join_s", std::chrono::duration<double>(stepping_start_ - run_start_).count());
     extras.number("stepping_s", stepping_s);

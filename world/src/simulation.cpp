@@ -7,6 +7,7 @@
 #include <string>
 
 #include "flocktrack/target/motion.hpp"
+#include "flocktrack/world/join_placement.hpp"
 
 namespace flocktrack::world {
 
@@ -69,6 +70,25 @@ void Simulation::remove_agent(int id) {
   consensus_.forget(it->id);  // this step's estimates stand; no second round
   agents_.erase(it);
   grid_.find(agents_, model_.params.r, model_.dimensions, neighbours_);
+}
+
+std::vector<AgentState> Simulation::add_agents(std::span<const int> ids) {
+  if (model_.law == Law::Consensus)
+    throw std::invalid_argument("law consensus: agents joining a running flock are not modelled");
+  if (agents_.empty()) throw std::invalid_argument("no agent left to join at the rear of");
+  std::vector<AgentState> joiners;
+  int last = agents_.back().id;
+  for (std::size_t j = 0; j < ids.size(); ++j) {
+    if (ids[j] <= last)
+      throw std::invalid_argument("a joining agent's id " + std::to_string(ids[j]) + " is not above " +
+                                  std::to_string(last));
+    last = ids[j];
+    joiners.push_back(rear_join_state(agents_, target_now(), model_.params.d, ids[j], static_cast<int>(j)));
+  }
+  check_bounds(joiners, step_);
+  agents_.insert(agents_.end(), joiners.begin(), joiners.end());
+  grid_.find(agents_, model_.params.r, model_.dimensions, neighbours_);
+  return joiners;
 }
 
 FlockMetrics Simulation::metrics() const {

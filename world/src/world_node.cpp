@@ -110,7 +110,8 @@ class WorldSession {
     control_reader_ = p_.create_reader<Control>();
     roster_writer_ = p_.create_writer<transport::Roster>();
     if (options_.target_from_topic) feed_.emplace(p_, run_id_, scenario_.dimensions, scenario_.dt);
-    config_writer_->write({run_id_, scenario_.text, std::string(law_name(options_.law)), n_});
+    // agents: the most the flock will hold (joiners included), which bounds the ids agents accept.
+    config_writer_->write({run_id_, scenario_.text, std::string(law_name(options_.law)), n_ + options_.late_joins});
     heartbeat(0, true);
   }
 
@@ -148,10 +149,10 @@ class WorldSession {
         spdlog::warn("world: refused a join request from pid {} on {}: {}", j.pid, j.host, why);
       return;
     }
-    if (static_cast<int>(slots_.size()) >= n_) {
+    if (static_cast<int>(slots_.size()) >= capacity()) {
       if (refused_.insert(j.token).second)
         spdlog::warn("world: refused a join request from pid {} on {}: all {} slots are taken ({} refused so far)",
-                     j.pid, j.host, n_, refused_.size());
+                     j.pid, j.host, capacity(), refused_.size());
       return;
     }
     const int id = static_cast<int>(slots_.size());
@@ -169,6 +170,42 @@ class WorldSession {
                  slots_.back().local ? "" : ", remote: dropped after --agent-timeout of silence");
     print_line("joined " + std::to_string(id + 1) + " " + std::to_string(n_) + " " + std::to_string(id) + " " +
                std::to_string(j.pid));
+  }
+
+  // The slots open now: n, and from the join step on the late joiners too.
+  int capacity() const {
+    const bool joining = options_.late_joins > 0 && sim_ && sim_->step_index() >= options_.join_step;
+    return n_ + (joining ? options_.late_joins : 0);
+  }
+
+  // Step join_step waits for its joiners (slow is waited for, up to
+  // --join-timeout) and puts them at the flock's rear, as `flocktrack sim
+  // --join` does at the same step; the roster then names them.
+  Outcome admit_late_joiners(int k) {
+    const auto deadline = Clock::now() + options_.join_timeout;
+    while (static_cast<int>(slots_.size()) < capacity()) {
+      if (housekeeping(k) == Outcome::Ended) return Outcome::Ended;
+      if (Clock::now() >= deadline) {
+        reason_ = "only " + std::to_string(static_cast<int>(slots_.size()) - n_) + " of " +
+                  std::to_string(options_.late_joins) + " late agents joined at step " + std::to_string(k) +
+                  " within " + std::to_string(options_.join_timeout.count() / 1000) + " s";
+        spdlog::error("world: {}", reason_);
+        return Outcome::Ended;
+      }
+      p_.wait_for_data(milliseconds(100));
+    }
+    for (int id = n_; id < capacity(); ++id) joined_late_.push_back(id);
+    try {
+      for (const AgentState& a : sim_->add_agents(joined_late_))
+        spdlog::info("world: agent {} joined at step {} at the flock's rear: q = [{:.3f}, {:.3f}, {:.3f}]", a.id, k,
+                     a.q.x(), a.q.y(), a.q.z());
+    } catch (const std::exception& e) {
+      reason_ = "cannot add the late agents at step " + std::to_string(k) + ": " + e.what();
+      spdlog::error("world: {}", reason_);
+      return Outcome::Ended;
+    }
+    roster_writer_->write(owners_.to_roster(run_id_));
+    return Outcome::Continue;
   }
 
   Outcome start_simulation() {
@@ -200,6 +237,8 @@ class WorldSession {
   Outcome step() {
     const int k = sim_->step_index();
     const auto step_start = Clock::now();
+    if (k == options_.join_step && options_.late_joins > 0 && admit_late_joiners(k) == Outcome::Ended)
+      return Outcome::Ended;
     const TargetState target = feed_ ? *feed_->at(k) : sim_->target_now();
     StepState s = open_step(target, k);
     if (collect(s, target, k) == Outcome::Ended) return Outcome::Ended;
@@ -540,10 +579,9 @@ class WorldSession {
     end_run(completed ? RunPhase::Done : RunPhase::Aborted, sim_->step_index());
     io::JsonObject& extras = recorder_->summary_extras();
     extras.integer("neighbour_misses", misses_);
-    std::string dropped_json = "[";
-    for (std::size_t i = 0; i < dropped_.size(); ++i) dropped_json += (i ? ", " : "") + std::to_string(dropped_[i]);
-    extras.raw("dropped_agents", dropped_json + "]");
+    extras.integers("dropped_agents", dropped_);
     extras.integer("agents_final", static_cast<std::int64_t>(sim_->agents().size()));
+    if (options_.late_joins > 0) extras.integers("joined_late", joined_late_);
     extras.integer("controls_exact", exact_);
     extras.integer("controls_inexact", inexact_);
     extras.integer("controls_rejected", rejected_);
@@ -601,7 +639,7 @@ class WorldSession {
   double first_step_s_ = 0.0;
   std::string reason_;
   std::int64_t misses_ = 0, exact_ = 0, inexact_ = 0, rejected_ = 0, impostor_controls_ = 0, body_resends_ = 0;
-  std::vector<int> dropped_;
+  std::vector<int> dropped_, joined_late_;
   std::set<int> reported_bad_;
 };
 

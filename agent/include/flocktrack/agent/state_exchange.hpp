@@ -49,9 +49,11 @@ class StateExchange {
   std::uint64_t foreign_rosters() const { return foreign_rosters_; }
 
   // Appends every sample received since the last call that its id's holder
-  // sent to `out`, the rest to `refused`. States from a writer already gone
-  // (the backend can no longer tell who it was) are dropped: only repeats of
-  // finished steps come from one.
+  // sent to `out`, the rest to `refused`. A state for an id the roster does
+  // not name yet (below max_ids: a late joiner, or any id before the first
+  // roster) is held until a roster names it (at most kMaxHeld). States from a
+  // writer already gone (the backend can no longer tell who it was) are
+  // dropped: only repeats of finished steps come from one.
   void take(std::vector<transport::NeighbourState>& out, std::vector<RefusedState>& refused);
 
   // Recreates every reader with its subtopic and partitions (samples already
@@ -61,7 +63,11 @@ class StateExchange {
 
   std::size_t reader_count() const { return readers_.size(); }
 
+  static constexpr std::size_t kMaxHeld = 4096;
+
  private:
+  bool not_yet_named(int id) const;
+
   using StateWriter = transport::Writer<transport::NeighbourState>;
   using StateReader = transport::Reader<transport::NeighbourState>;
 
@@ -74,7 +80,7 @@ class StateExchange {
   std::uint64_t matches_of_replaced_writers_ = 0;
   std::map<std::string, std::unique_ptr<StateReader>> readers_;  // by region subtopic
   Interest interest_;
-  std::vector<transport::NeighbourState> kept_;  // taken from readers that were closed
+  std::vector<transport::NeighbourState> kept_;  // from readers that were closed, or held for the roster
   std::vector<transport::ParticipantKey> kept_senders_;
   std::vector<transport::NeighbourState> taken_;
   std::vector<transport::ParticipantKey> taken_senders_;

@@ -15,6 +15,7 @@ class JsonObject {
   JsonObject& number(const std::string& key, double value);
   JsonObject& integer(const std::string& key, std::int64_t value);
   JsonObject& optional_integer(const std::string& key, std::optional<std::int64_t> value);
+  JsonObject& integers(const std::string& key, const std::vector<int>& values);  // [1, 2, 3]
   JsonObject& string(const std::string& key, const std::string& value);
   JsonObject& boolean(const std::string& key, bool value);
   JsonObject& raw(const std::string& key, std::string json);  // value already JSON

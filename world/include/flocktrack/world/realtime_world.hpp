@@ -25,6 +25,7 @@
 
 #include "flocktrack/common/control_law.hpp"
 
+#include "flocktrack/world/join_placement.hpp"
 #include "flocktrack/world/world_node.hpp"
 
 namespace flocktrack::world {
@@ -34,16 +35,6 @@ struct RealtimeWorldOptions {
   double time_scale = 1.0;   // simulated seconds per wall second
   int late_joins = 0;        // agents admitted after the start (--join)
 };
-
-// Where an agent joining a running flock starts; the default (and, as no
-// scenario names another, the only) rule, "rear": behind the rearmost agent
-// along the flock's heading by `spacing` (the scenario's d), the `slot`-th
-// joiner of the same step offset sideways by (slot: 0, +1, -1, +2, ...)·spacing,
-// with the flock's mean velocity. Heading: the mean velocity, or if the
-// flock is at rest the target's velocity, else +x; sideways: its left normal
-// in the xy-plane (+y if the heading is along z). `flock` must not be empty.
-AgentState rear_join_state(std::span<const AgentState> flock, const TargetState& target, double spacing, int id,
-                           int slot);
 
 // Steps between bodies for `control_hz` at `dt`; throws std::invalid_argument
 // naming the values when 1 / (control_hz·dt) is not a whole number >= 1.

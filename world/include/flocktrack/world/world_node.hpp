@@ -57,6 +57,10 @@ struct WorldOptions {
   // needs has not come for target_timeout.
   bool target_from_topic = false;
   std::chrono::milliseconds target_timeout{10000};
+  // Lock-step joins: step join_step waits (up to join_timeout) for exactly
+  // late_joins more agents, placed at the flock's rear (Simulation::add_agents).
+  int late_joins = 0;
+  int join_step = -1;
 };
 
 class WorldNode {
