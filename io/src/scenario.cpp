@@ -281,6 +281,12 @@ RunModel parse_scenario(const std::string& text, const std::filesystem::path& ba
     out.gap_time = gt;
   }
 
+  if (s.has_join_placement()) {
+    const std::string& p = s.join_placement();
+    require(p == "rear" || p == "front", "join_placement must be \"rear\" or \"front\", got \"" + p + "\"");
+    out.join_placement = p == "front" ? JoinPlacement::Front : JoinPlacement::Rear;
+  }
+
   check_run_size(static_cast<std::int64_t>(s.agents()), out.steps);
   check_initial_density(out);
 

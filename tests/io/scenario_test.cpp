@@ -128,6 +128,16 @@ TEST(Scenario, ThreeDReferenceFilesLoad) {
   }
 }
 
+TEST(Scenario, JoinPlacementIsRearUnlessTheScenarioSaysFront) {
+  EXPECT_EQ(parse_scenario(sine_text(), source_dir() / "scenarios").join_placement, JoinPlacement::Rear);
+  const std::string front = sine_text() + "\njoin_placement: \"front\"\n";
+  EXPECT_EQ(parse_scenario(front, source_dir() / "scenarios").join_placement, JoinPlacement::Front);
+  const std::string rear = sine_text() + "\njoin_placement: \"rear\"\n";
+  EXPECT_EQ(parse_scenario(rear, source_dir() / "scenarios").join_placement, JoinPlacement::Rear);
+  EXPECT_EQ(error_of(sine_text() + "\njoin_placement: \"middle\"\n"),
+            "join_placement must be \"rear\" or \"front\", got \"middle\"");
+}
+
 TEST(Scenario, SkipTarget) {
   const RunModel s = parse_scenario(sine_text(), source_dir(), TargetLoading::Skip);
   EXPECT_EQ(s.target, nullptr);

@@ -130,14 +130,14 @@ while time.monotonic() < end:
 # The preamble of the real-time launcher tests (realtime*.sh, join, delay).
 RT=(--mode realtime --time-scale 0.1 --control-hz 50)
 # launch_and_wait RUN AGENTS [flocktrack run args...]: runs `flocktrack run`
-# on the sine scenario with --agents AGENTS --out RUN (its output in
+# on the sine scenario ($SCENARIO if set) with --agents AGENTS --out RUN (its output in
 # $WORK/launcher.txt), owns it and, once AGENTS have ids, its children;
 # waits (bounded) for it to end and fails unless it exited 0 and the run
 # completed. Sets S to RUN/summary.json.
 launch_and_wait() {
   local run=$1 agents=$2 launcher
   shift 2
-  "$BIN/flocktrack" run --scenario "$SRC/scenarios/sine.pbtxt" --agents "$agents" --out "$run" "$@" \
+  "$BIN/flocktrack" run --scenario "${SCENARIO:-$SRC/scenarios/sine.pbtxt}" --agents "$agents" --out "$run" "$@" \
     > "$WORK/launcher.txt" 2>&1 &
   launcher=$!
   own "$launcher"

@@ -24,7 +24,8 @@ foreach(b IN LISTS FLOCKTRACK_BACKENDS)
   flocktrack_process_test(process.faults.late_joiner.${b} late_joiner.sh process 900 ${late} ${b} 20 200 8)
   # --join K@T in lock-step: bit-identical to flocktrack sim --join (Single-CoM: every agent hears the joiners).
   flocktrack_process_test(process.faults.join.${b} lockstep_join.sh process 600 ${late} ${b} multi 20 300 3 0.3)
-  flocktrack_process_test(process.faults.join_single.${b} lockstep_join.sh process 600 ${late} ${b} single 12 300 2 0.25)
+  flocktrack_process_test(process.faults.join_single.${b} lockstep_join.sh process 600 ${late} ${b} single 12 300 2 0.25
+    front)
   # Fast DDS with its discovery server, so that the server is checked too.
   flocktrack_process_test(process.faults.launcher_killed.${b} launcher_killed.sh process 900 ${orphans} ${b} 30 server)
   flocktrack_process_test(process.faults.world_killed.${b} world_killed.sh process 600 ${silent} ${b} 4)

@@ -8,6 +8,7 @@ add_executable(world_unit_tests
   control_check_test.cpp
   agent_liveness_test.cpp
   realtime_world_test.cpp
+  join_placement_test.cpp
   target_feed_test.cpp
 )
 target_include_directories(world_unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../io)

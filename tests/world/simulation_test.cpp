@@ -163,20 +163,6 @@ TEST(Simulation, AddAgentsRefusesIdsOutOfOrderAndLawConsensus) {
   EXPECT_THROW(consensus.add_agents(std::vector<int>{8}), std::invalid_argument);
 }
 
-// The step a join (or any launcher fault) at time t happens: the first k with k·dt >= t.
-TEST(FirstStepAt, IsTheFirstStepAtOrAfterT) {
-  EXPECT_EQ(first_step_at(0.3, 0.002), 150);
-  EXPECT_EQ(first_step_at(0.3001, 0.002), 151);
-  EXPECT_EQ(first_step_at(0.0, 0.002), 0);
-  EXPECT_EQ(first_step_at(-1.0, 0.002), 0);
-  for (const double t : {0.1, 0.2, 0.25, 0.7, 1.234, 8.5}) {
-    const int k = first_step_at(t, 0.002);
-    EXPECT_GE(k * 0.002, t) << t;  // the launcher's own comparison
-    EXPECT_LT((k - 1) * 0.002, t) << t;
-  }
-  EXPECT_THROW(first_step_at(1.0, 0.0), std::invalid_argument);
-}
-
 TEST(Simulation, RejectsBadInput) {
   const RunModel s = tiny();
   auto agents = initial_of(s);

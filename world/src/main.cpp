@@ -59,7 +59,7 @@ void declare_options(io::CommandLine& cl) {
               "50")
       .option("time-scale", "S", "realtime: simulated seconds per wall second (0.1: ten times slower)", "1")
       .option("late-joins", "K",
-              "admit K more agents once the run has started (they start at the flock's rear): in real time "
+              "admit K more agents once the run has started (placed by the scenario's join_placement): in real time "
               "up to K whenever they come; in lock-step exactly K at --join-step",
               "0")
       .option("join-step", "S",

@@ -187,14 +187,15 @@ class RealtimeSession {
                std::to_string(j.pid));
   }
 
-  // A late joiner enters the flock at the rear (rear_join_state). The
+  // A late joiner enters the flock where the scenario says (join_state). The
   // Simulation has no add_agent: it is rebuilt from the current state, its
   // target shifted by the steps taken, and counts steps from here
   // (first_step_). False (and logged) if the new state is refused.
   bool add_late_agent(int id) {
     const int k = step_index();
     std::vector<AgentState> flock(sim_->agents().begin(), sim_->agents().end());
-    const AgentState joiner = rear_join_state(flock, sim_->target_now(), scenario_.params.d, id, late_batch_index(k));
+    const AgentState joiner =
+        join_state(scenario_.join_placement, flock, sim_->target_now(), scenario_.params.d, id, late_batch_index(k));
     flock.push_back(joiner);
     RunModel shifted = scenario_;  // the Simulation keeps its own copy
     shifted.target = std::make_shared<ShiftedMotion>(scenario_.target, k * scenario_.dt);
@@ -211,9 +212,9 @@ class RealtimeSession {
     slots_[id].joined_at = k;
     joined_late_.push_back(id);
     spdlog::warn(
-        "world: agent {} joined late at step {}, placed at the flock's rear: q = [{:.3f}, {:.3f}, {:.3f}], "
+        "world: agent {} joined late at step {}, placed at the flock's {}: q = [{:.3f}, {:.3f}, {:.3f}], "
         "p = [{:.3f}, {:.3f}, {:.3f}]",
-        id, k, joiner.q.x(), joiner.q.y(), joiner.q.z(), joiner.p.x(), joiner.p.y(), joiner.p.z());
+        id, k, join_placement_name(scenario_.join_placement), joiner.q.x(), joiner.q.y(), joiner.q.z(), joiner.p.x(), joiner.p.y(), joiner.p.z());
     return true;
   }
 

@@ -83,7 +83,8 @@ std::vector<AgentState> Simulation::add_agents(std::span<const int> ids) {
       throw std::invalid_argument("a joining agent's id " + std::to_string(ids[j]) + " is not above " +
                                   std::to_string(last));
     last = ids[j];
-    joiners.push_back(rear_join_state(agents_, target_now(), model_.params.d, ids[j], static_cast<int>(j)));
+    joiners.push_back(
+        join_state(scenario_.join_placement, agents_, target_now(), model_.params.d, ids[j], static_cast<int>(j)));
   }
   check_bounds(joiners, step_);
   agents_.insert(agents_.end(), joiners.begin(), joiners.end());

@@ -16,6 +16,7 @@
 #include "flocktrack/transport/id_owners.hpp"
 #include "flocktrack/world/agent_liveness.hpp"
 #include "flocktrack/world/control_check.hpp"
+#include "flocktrack/world/join_placement.hpp"
 #include "flocktrack/world/load_accounting.hpp"
 #include "flocktrack/world/simulation.hpp"
 #include "flocktrack/world/target_feed.hpp"
@@ -179,7 +180,7 @@ class WorldSession {
   }
 
   // Step join_step waits for its joiners (slow is waited for, up to
-  // --join-timeout) and puts them at the flock's rear, as `flocktrack sim
+  // --join-timeout) and puts them where the scenario says, as `flocktrack sim
   // --join` does at the same step; the roster then names them.
   Outcome admit_late_joiners(int k) {
     const auto deadline = Clock::now() + options_.join_timeout;
@@ -197,8 +198,8 @@ class WorldSession {
     for (int id = n_; id < capacity(); ++id) joined_late_.push_back(id);
     try {
       for (const AgentState& a : sim_->add_agents(joined_late_))
-        spdlog::info("world: agent {} joined at step {} at the flock's rear: q = [{:.3f}, {:.3f}, {:.3f}]", a.id, k,
-                     a.q.x(), a.q.y(), a.q.z());
+        spdlog::info("world: agent {} joined at step {} at the flock's {}: q = [{:.3f}, {:.3f}, {:.3f}]", a.id, k,
+                     join_placement_name(scenario_.join_placement), a.q.x(), a.q.y(), a.q.z());
     } catch (const std::exception& e) {
       reason_ = "cannot add the late agents at step " + std::to_string(k) + ": " + e.what();
       spdlog::error("world: {}", reason_);

@@ -21,6 +21,10 @@ namespace target {
 class Motion;
 }
 
+// Where agents that join a running flock start (`--join`): d behind the
+// rearmost agent along the flock's heading, or d ahead of the foremost.
+enum class JoinPlacement { Rear, Front };
+
 struct RunModel {
   std::string name;
   int dimensions = 2;
@@ -34,6 +38,7 @@ struct RunModel {
   Gains gains;
   std::vector<Obstacle> obstacles;
   std::optional<double> gap_time;
+  JoinPlacement join_placement = JoinPlacement::Rear;
   // Null when loaded with io::TargetLoading::Skip (agents get the target from
   // the world). Shared, not copied: a Motion is immutable.
   std::shared_ptr<const target::Motion> target;

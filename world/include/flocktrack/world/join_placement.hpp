@@ -7,6 +7,7 @@
 #include <span>
 
 #include "flocktrack/common/flock.hpp"
+#include "flocktrack/common/run_model.hpp"
 
 namespace flocktrack::world {
 
@@ -19,6 +20,16 @@ namespace flocktrack::world {
 // in the xy-plane (+y if the heading is along z). `flock` must not be empty.
 AgentState rear_join_state(std::span<const AgentState> flock, const TargetState& target, double spacing, int id,
                            int slot);
+
+// The same d ahead of the foremost agent (slots as above, along the same sideways axis).
+AgentState front_join_state(std::span<const AgentState> flock, const TargetState& target, double spacing, int id,
+                            int slot);
+// The state of the rule the scenario names (RunModel::join_placement).
+AgentState join_state(JoinPlacement rule, std::span<const AgentState> flock, const TargetState& target,
+                      double spacing, int id, int slot);
+
+// "rear" or "front", as the scenario names it.
+const char* join_placement_name(JoinPlacement rule);
 
 // The first step k >= 0 with k·dt >= t_s: the step at which a join (or any
 // launcher fault) at simulated time t_s happens. dt must be > 0.

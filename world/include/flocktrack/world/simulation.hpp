@@ -62,9 +62,9 @@ class Simulation {
   // Removes an agent (a dropped process) from the flock.
   void remove_agent(int id);
   // Agents joining the running flock now (before this step's controls), one
-  // per id (ascending, above every id in the flock), placed by
-  // rear_join_state (join_placement.hpp) from the flock as it stands, the
-  // j-th at slot j; returns their states. Throws std::invalid_argument for
+  // per id (ascending, above every id in the flock), placed by the
+  // scenario's rule (join_state, join_placement.hpp) from the flock as it
+  // stands, the j-th at slot j; returns their states. Throws std::invalid_argument for
   // ids out of order, an empty flock, or law Consensus (whose estimates a
   // mid-step join would put a round ahead: not modelled).
   std::vector<AgentState> add_agents(std::span<const int> ids);
