@@ -14,7 +14,8 @@ bool is_zero(const ParticipantKey& k) {
 
 void IdOwners::assign(int id, const ParticipantKey& owner) {
   if (id < 0) throw std::invalid_argument("IdOwners: negative id " + std::to_string(id));
-  if (is_zero(owner)) throw std::invalid_argument("IdOwners: id " + std::to_string(id) + " given to an unknown participant");
+  if (is_zero(owner))
+    throw std::invalid_argument("IdOwners: id " + std::to_string(id) + " given to an unknown participant");
   if (id >= size()) owners_.resize(static_cast<std::size_t>(id) + 1, ParticipantKey{});
   ParticipantKey& slot = owners_[static_cast<std::size_t>(id)];
   if (!is_zero(slot)) ids_.erase(slot);

@@ -66,7 +66,8 @@ void declare_options(io::CommandLine& cl) {
       .option("kill", "K@T", "SIGKILL K agents (the highest ids) at simulated time T seconds")
       .option("join", "K@T",
               "start K more agent processes at simulated time T s; the world gives them the next ids and "
-              "places them as the scenario's join_placement says, at its rear by default (lock-step: at the first step at or after T, equal to "
+              "places them as the scenario's join_placement says, at its rear by default (lock-step: at the first step "
+              "at or after T, equal to "
               "`flocktrack sim --join K@T`; not with law consensus)")
       .option("pause", "K@T,D", "SIGSTOP K agents (the highest ids not killed) at simulated time T for D wall seconds")
       .option("loss", "P",

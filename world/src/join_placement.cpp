@@ -48,8 +48,8 @@ AgentState front_join_state(std::span<const AgentState> flock, const TargetState
   return edge_join_state(flock, target, spacing, id, slot, 1.0);
 }
 
-AgentState join_state(JoinPlacement rule, std::span<const AgentState> flock, const TargetState& target,
-                      double spacing, int id, int slot) {
+AgentState join_state(JoinPlacement rule, std::span<const AgentState> flock, const TargetState& target, double spacing,
+                      int id, int slot) {
   return rule == JoinPlacement::Front ? front_join_state(flock, target, spacing, id, slot)
                                       : rear_join_state(flock, target, spacing, id, slot);
 }

@@ -30,8 +30,8 @@ TEST(IdOwners, TheOwnerPassesAnyoneElseIsAnImpostor) {
 TEST(IdOwners, IdsNotGivenAndUnknownSendersAreUnknown) {
   ft::IdOwners owners;
   owners.assign(2, key(7));
-  EXPECT_EQ(owners.check(0, key(7)), ft::Ownership::Unknown);   // a gap
-  EXPECT_EQ(owners.check(5, key(7)), ft::Ownership::Unknown);   // past the end
+  EXPECT_EQ(owners.check(0, key(7)), ft::Ownership::Unknown);  // a gap
+  EXPECT_EQ(owners.check(5, key(7)), ft::Ownership::Unknown);  // past the end
   EXPECT_EQ(owners.check(-1, key(7)), ft::Ownership::Unknown);
   EXPECT_EQ(owners.check(2, ft::ParticipantKey{}), ft::Ownership::Unknown);  // the backend could not tell
 }
@@ -77,8 +77,6 @@ TEST(IdOwners, OneIdPerParticipantAndOnlyToAKnownOne) {
   EXPECT_NE(owners.refusal(ft::ParticipantKey{}).find("cannot tell"), std::string::npos);
 }
 
-TEST(KeyText, IsTwentyFourHexDigits) {
-  EXPECT_EQ(ft::key_text(key(0xAB)), "ab00000000000000000000ac");
-}
+TEST(KeyText, IsTwentyFourHexDigits) { EXPECT_EQ(ft::key_text(key(0xAB)), "ab00000000000000000000ac"); }
 
 }  // namespace

@@ -25,8 +25,8 @@ AgentState rear_join_state(std::span<const AgentState> flock, const TargetState&
 AgentState front_join_state(std::span<const AgentState> flock, const TargetState& target, double spacing, int id,
                             int slot);
 // The state of the rule the scenario names (RunModel::join_placement).
-AgentState join_state(JoinPlacement rule, std::span<const AgentState> flock, const TargetState& target,
-                      double spacing, int id, int slot);
+AgentState join_state(JoinPlacement rule, std::span<const AgentState> flock, const TargetState& target, double spacing,
+                      int id, int slot);
 
 // "rear" or "front", as the scenario names it.
 const char* join_placement_name(JoinPlacement rule);
