@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Draws the consensus law's CoM estimate error against time (issue 15).
+"""Draws the consensus law's CoM estimate error against time.
 
 usage: /usr/bin/python3 bench/consensus/plot_estimate_error.py [--bin BUILD/bin] [--out docs/figures/consensus_estimate_error.png]
 

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # bench/load/netns_run.sh: one distributed flocktrack run with the world and
 # every agent in its own network namespace ("host"), and the bytes that
-# crossed each host's interface (DESIGN §8, "wire bytes"; docs/wire-bytes.md).
+# crossed each host's interface, DDS overhead included (docs/wire-bytes.md).
 #
 # The harness creates everything it uses and removes it on exit:
 #   <p>-br       a namespace holding the Linux bridge br0 and one veth end per host

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""bench/load: message load per agent per step against n, per law (DESIGN §8).
+"""bench/load: message load per agent per step against n, per law.
 
 Runs the sine scenario distributed for every n and law and reads the world's
 load accounting (summary.json, from the counters of the transport layer):
@@ -8,7 +8,7 @@ neighbour count from ground truth, payload bytes received, discovery events.
 With --wire it also runs each case in network namespaces (bench/load/netns_run.sh)
 and adds the bytes that crossed each host's interface.
 
-Checks the issue's targets and prints them: Multi-CoM and No-CoM samples
+Checks the load targets and prints them: Multi-CoM and No-CoM samples
 <= 2x the true neighbour count and flat within 25% from n = 30 up; Single-CoM
 = n - 1. Writes a CSV and a PNG plot.
 

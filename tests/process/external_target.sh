@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The target from outside (issue 15, section 4): a world with
+# The target from outside: a world with
 # --target-from-topic and `flocktrack target` publishing the scenario's own
 # motion on ft_target.
 #   equal   the source starts only after every agent joined; the world waits

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Runs on different DDS domains never see each other (issue 17, item 8): a
+# Runs on different DDS domains never see each other: a
 # world on domain D and an agent on D, with agents of each vendor on D - 1
 # and D + 1 sized like hand-started ones (--max-participants 130, the
 # agent's default; the world too). The world must hand out its one id to the

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The launcher's --join K@T in lock-step (issue 13): K new agent processes
+# The launcher's --join K@T in lock-step: K new agent processes
 # start when the world reaches the first step at or after T; that step waits
 # for them, the world gives them the next ids and places them at the flock's
 # rear, exactly as `flocktrack sim --join K@T` does. So the run is

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Every UDP socket of every process of a run (launcher, world, agents and a
 # discovery server if any) is bound to 127.x, and a capture on the machine's
-# outside interface sees none of the run's packets (DESIGN §6b, issue 17
-# item 10: Cyclone DDS 0.10 bound 10 of 15 sockets to 0.0.0.0).
+# outside interface sees none of the run's packets (that interface reaches a
+# real network; Cyclone DDS 0.10 once bound 10 of 15 sockets to 0.0.0.0).
 source "$(dirname "$0")/lib.sh"
 DOMAIN=$1 DDS=${2:-fastdds}
 fresh_work

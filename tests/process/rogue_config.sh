@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Issue 17 item 6: a RunConfig of another run id on the domain (a second
+# A RunConfig of another run id on the domain (a second
 # world, or one faking it). The world refuses to share the domain: it exits
 # 1 naming the other world, and the launcher fails.
 source "$(dirname "$0")/lib.sh"

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Issue 17 item 4: forged controls (u = 1e300 or NaN) for every agent, sent
+# Forged controls (u = 1e300, once accepted, or NaN) for every agent, sent
 # the moment each Body is written, before the agent can answer. The world
 # recomputes every control: the forgeries are rejected and counted, every
 # real control is verified exact, and the run equals flocktrack sim.

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
-# Issue 17 item 5: every true neighbour state echoed as step k + 100 (same
-# values, real ids). Agents keep states of steps k and k + 1 only: the
-# echoes are rejected and counted (rejected_samples), and the run equals
-# flocktrack sim at full recall.
+# Every true neighbour state echoed as step k + 100 (same values, real ids);
+# such a step once took the newest-state slot and stalled the run. Agents
+# keep states of steps k and k + 1 only: the echoes are rejected and counted
+# (rejected_samples), and the run equals flocktrack sim at full recall.
 source "$(dirname "$0")/lib.sh"
 source "$(dirname "$0")/rogue_lib.sh"
 DOMAIN=$1 DDS=$2

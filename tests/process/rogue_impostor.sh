@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Issue 14, identities bound to ids: a participant outside the run writes
+# Identities bound to ids: a participant outside the run writes
 # states and controls under the ids of real agents. The world gave each id
 # to the participant whose join it answered and takes that id's controls
 # only from it; agents take id j's state only from j's participant (the

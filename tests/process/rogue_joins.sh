@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Issue 17 item 6: ten forged JoinRequests (random tokens, pid 0, host
-# "rogue": no local flocktrack-agent process).
+# Ten forged JoinRequests (random tokens, pid 0, host "rogue": no local
+# flocktrack-agent process); they used to take join slots unnoticed.
 #   after:  sent once every real agent has joined: the world refuses and
 #           counts all ten (join_requests_refused = 10) and the run equals
 #           flocktrack sim.

@@ -1,5 +1,6 @@
-# Shared by the rogue_*.sh tests (issue 17, items 4-7): a flock of real agent
-# processes on one DDS domain with flocktrack-rogue attacking it from outside.
+# Shared by the rogue_*.sh tests (forged controls, states, statuses, joins):
+# a flock of real agent processes on one DDS domain with flocktrack-rogue
+# attacking it from outside.
 # Sourced after lib.sh. $ROGUE overrides the rogue binary (to point these
 # tests at an older build's binaries: BIN=<old>/bin ROGUE=<old rogue>).
 ROGUE=${ROGUE:-$BIN/flocktrack-rogue}

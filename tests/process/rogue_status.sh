@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Issue 17 item 6: RunStatus{Aborted} every 200 ms from outside the run.
+# RunStatus{Aborted} every 200 ms from outside the run (one such sample used
+# to end every agent: the run id was never checked).
 # forged-status (another run id): agents ignore a status of another run (and
 # say so once). copied-status (the run's own id, read from ft_config): what
 # must hold is the same, the run equals flocktrack sim: agents take a status

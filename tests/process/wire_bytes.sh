@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
-# Wire bytes (DESIGN §8, issue 4 item 2): one run with the world and each of
-# 3 agents in a network namespace of its own (bench/load/netns_run.sh),
-# Multi-CoM, 50 steps. The run completes without neighbour misses, the bytes
-# received on each agent's interface per agent per step are at least the
-# payload bytes the transport layer counted (RTPS, UDP, IP and Ethernet
-# headers and discovery only add to them), and no namespace is left behind.
+# Wire bytes: one run with the world and each of 3 agents in a network
+# namespace of its own (bench/load/netns_run.sh), Multi-CoM, 50 steps. The
+# run completes without neighbour misses, the bytes received on each agent's
+# interface per agent per step are at least the payload bytes the transport
+# layer counted (RTPS, UDP, IP and Ethernet headers and discovery only add to
+# them), and no namespace is left behind.
 # Needs root (network namespaces); exits 77 (skipped) otherwise.
 # usage: wire_bytes.sh DOMAIN [DDS]
 source "$(dirname "$0")/lib.sh"

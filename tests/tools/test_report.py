@@ -221,7 +221,7 @@ class ReportSynthetic(unittest.TestCase):
         self.assertIn("err", r.stderr)
 
     def test_invalid_utf8_summary_is_a_clear_exit_2(self):
-        # Issue 17.14: a traceback and exit 1 before.
+        # A regression test: this gave a traceback and exit 1.
         bad = os.path.join(self.tmp.name, "bad_utf8")
         write_run(bad, "single", gap_time=None)
         path = os.path.join(bad, "summary.json")
@@ -259,7 +259,7 @@ class ReportSynthetic(unittest.TestCase):
         self.assertNotIn("Traceback", r.stderr)
 
     def test_crashed_run_says_where_it_stops(self):
-        # Issue 17.13: completed false, metrics.csv and snapshots.csv ending early in a cut line.
+        # A crashed run: completed false, metrics.csv and snapshots.csv ending early in a cut line.
         crashed = os.path.join(self.tmp.name, "crashed")
         write_run(crashed, "multi", gap_time=None)
         path = os.path.join(crashed, "summary.json")
