@@ -71,6 +71,13 @@ RUN groupadd --system --gid 10001 flocktrack \
  && useradd --system --uid 10001 --gid 10001 --home-dir /home/flocktrack \
       --create-home --shell /usr/sbin/nologin flocktrack \
  && mkdir -p /results && chown 10001:10001 /results
+# DDS Security (compose.secure.yml): the key store is mounted at
+# /opt/flocktrack/keys; the agents' identity lock files go to a named volume
+# at /var/lib/flocktrack/locks. A new named volume takes this folder's owner
+# and mode, so 1777 (like /tmp) lets whatever FT_UID the containers run as
+# create its lock files there.
+RUN mkdir -p /opt/flocktrack/keys /var/lib/flocktrack/locks \
+ && chmod 1777 /var/lib/flocktrack/locks
 COPY --from=build /opt/flocktrack /opt/flocktrack
 COPY docker/entrypoint.sh /usr/local/bin/flocktrack-entrypoint
 RUN chmod 0755 /usr/local/bin/flocktrack-entrypoint \

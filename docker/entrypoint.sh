@@ -24,7 +24,9 @@
 #   FT_WORLD_HOST    host name of the world container         [agent, world]
 #   FT_AGENT_LINGER  max seconds an agent waits for the world to go [agent, 600]
 # The network itself is set by FLOCKTRACK_DDS_INTERFACE, FLOCKTRACK_DDS_PEERS,
-# FLOCKTRACK_DDS_MULTICAST and FLOCKTRACK_DDS, read by the binaries.
+# FLOCKTRACK_DDS_MULTICAST and FLOCKTRACK_DDS, read by the binaries; DDS
+# Security by FLOCKTRACK_DDS_SECURITY (the key store), FLOCKTRACK_DDS_IDENTITY
+# and FLOCKTRACK_LOCK_DIR (docker/compose.secure.yml sets them).
 #
 # Signals: with `init: true` docker-init is PID 1 and sends SIGTERM to this
 # script's process. For the world this script has exec'd the binary, so the
@@ -38,7 +40,35 @@ common_args=()
 [ -n "${FT_DDS:-}" ] && common_args+=(--dds "$FT_DDS")
 [ -n "${FT_DOMAIN:-}" ] && common_args+=(--domain "$FT_DOMAIN")
 
-usage() { sed -n '2,30p' "$0" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,33p' "$0" | sed 's/^# \{0,1\}//'; }
+
+# With FLOCKTRACK_DDS_SECURITY set: exit 2 with the cause when this user
+# cannot read its private key or (agents) create an identity lock file,
+# instead of a participant that fails later with a vaguer message; then say
+# which identity the binary will take.
+check_security() {
+  local role=$1 store=${FLOCKTRACK_DDS_SECURITY:-}
+  [ -n "$store" ] || return 0
+  local identity=${FLOCKTRACK_DDS_IDENTITY:-}
+  [ -n "$identity" ] || { [ "$role" = world ] && identity=world || identity=agent_0; }
+  local key=$store/identities/$identity/key.pem
+  if [ ! -r "$key" ]; then
+    echo "flocktrack-entrypoint: DDS security: $key is not readable by uid $(id -u) gid $(id -g);" \
+         "mount a key store made by flocktrack pki init (FT_KEYS) and set FT_UID/FT_GID to its owner" \
+         "(see docker/README.md)" >&2
+    exit 2
+  fi
+  local how="identity $identity"
+  if [ "$role" = agent ] && [ -z "${FLOCKTRACK_DDS_IDENTITY:-}" ]; then
+    local locks=${FLOCKTRACK_LOCK_DIR:-/tmp}
+    if [ ! -w "$locks" ]; then
+      echo "flocktrack-entrypoint: DDS security: the identity lock folder $locks is not writable by uid $(id -u)" >&2
+      exit 2
+    fi
+    how="identity: the lowest free agent_i, claimed in $locks"
+  fi
+  echo "flocktrack-entrypoint: DDS security on: key store $store, $how" >&2
+}
 
 resolve_scenario() {
   local s=$1
@@ -70,11 +100,13 @@ case "$role" in
            "set FT_UID/FT_GID to the owner of the results folder (see docker/README.md)" >&2
       exit 2
     fi
+    check_security world
     echo "flocktrack-entrypoint: $BIN/flocktrack-world ${args[*]} ${common_args[*]} $*" >&2
     exec "$BIN/flocktrack-world" "${args[@]}" "${common_args[@]}" "$@"
     ;;
 
   agent)
+    check_security agent
     echo "flocktrack-entrypoint: $BIN/flocktrack-agent ${common_args[*]} $*" >&2
     "$BIN/flocktrack-agent" "${common_args[@]}" "$@" &
     child=$!

@@ -15,3 +15,15 @@ set_tests_properties(docker.compose PROPERTIES
   SKIP_RETURN_CODE 77
   TIMEOUT 3000
   RUN_SERIAL TRUE)
+
+# The same run secured (docker/compose.secure.yml): a key store made by the
+# host build's `flocktrack pki init`, and the checks of FT_TEST_SECURE=1 in
+# compose_test.sh (encrypted wire, distinct agent identities, equal to sim).
+add_test(NAME docker.compose_secure
+  COMMAND ${FLOCKTRACK_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/compose_test.sh ${FLOCKTRACK_DOCKER_TEST_DIR})
+set_tests_properties(docker.compose_secure PROPERTIES
+  LABELS "docker"
+  SKIP_RETURN_CODE 77
+  TIMEOUT 3000
+  RUN_SERIAL TRUE
+  ENVIRONMENT "FT_TEST_SECURE=1;BIN=$<TARGET_FILE_DIR:flocktrack>")

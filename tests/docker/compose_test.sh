@@ -14,6 +14,20 @@
 # is cached in FLOCKTRACK_DOCKER_CACHE (default ~/.cache/flocktrack), so
 # debootstrap runs once per machine.
 #
+# Checks: the world's exit code, no packet off the bridge, summary.json
+# (neighbour_misses 0), load.csv, final_state.csv and metrics.csv
+# bit-identical to `flocktrack sim` run in the same image (lock-step), and,
+# with tcpdump, what the bridge carried: IDL type names in plaintext (the
+# endpoint announcements) without security.
+#
+# FT_TEST_SECURE=1: the same run with docker/compose.secure.yml. The key store
+# is made on the host by $BIN/flocktrack pki init (BIN: the host build's bin
+# folder, default $SRC/build/bin) and given to the image's user. Also checked:
+# every container's entrypoint says security is on, the agents' shared lock
+# volume holds exactly the identities agent_0..agent_{N-1} (one claim each:
+# the binaries log no identity), and not one datagram on the bridge shows an
+# IDL type name (needs tcpdump: discovery and data are encrypted).
+#
 # Knobs: FT_TEST_AGENTS (10), FT_TEST_STEPS (200), FT_TEST_SCENARIO (sine),
 # FT_TEST_LAW (multi), FT_TEST_DDS (fastdds), FT_TEST_KEEP=1 keeps the
 # results folder, FLOCKTRACK_DOCKER_CLEAN=1 deletes the data root at the end,
@@ -42,6 +56,11 @@ BASE_TAR=$CACHE/debian-bookworm-minbase.tar
 PROJECT=flocktracktest
 MIRROR=http://deb.debian.org/debian
 CONTEXT=${FT_TEST_CONTEXT:-$SRC}
+SECURE=${FT_TEST_SECURE:-0}
+HOST_BIN=${BIN:-$SRC/build/bin}
+COMPOSE_FILES=(-f "$SRC/docker/compose.yml")
+[ "$SECURE" = 1 ] && COMPOSE_FILES+=(-f "$SRC/docker/compose.secure.yml")
+LOCK_VOLUME=${PROJECT}_locks
 
 skip() { echo "SKIP: $*"; exit 77; }
 
@@ -55,6 +74,10 @@ if [ -x /usr/bin/docker ]; then DOCKER=/usr/bin/docker; else DOCKER=$(command -v
 [ -n "$DOCKER" ] || skip "docker client not installed (run scripts/setup-docker.sh)"
 command -v ip >/dev/null || skip "ip (iproute2) not installed"
 command -v python3 >/dev/null || skip "python3 not installed"
+if [ "$SECURE" = 1 ]; then
+  [ -x "$HOST_BIN/flocktrack" ] || skip "no host build at $HOST_BIN (set BIN) to make the key store"
+  command -v tcpdump >/dev/null || skip "tcpdump not installed (the secured run's wire check)"
+fi
 export DOCKER DOCKER_BUILDKIT=0 COMPOSE_DOCKER_CLI_BUILD=0
 
 # shellcheck source=engine.sh
@@ -65,6 +88,9 @@ exec 9>"$WORK/lock"
 flock -w 600 9 || { echo "FAIL: another docker test holds $WORK/lock"; exit 1; }
 
 RESULTS=
+SIM=
+KEYS=
+CAPTURE_PID=
 COMPOSE_UP=0
 declare -A TIMES=()
 step_start=0
@@ -72,21 +98,28 @@ begin() { step_start=$SECONDS; ft_log "== $1"; }
 end_step() { TIMES[$1]=$((SECONDS - step_start)); ft_log "   $1 took ${TIMES[$1]}s"; }
 
 compose() {
-  docker-compose -f "$SRC/docker/compose.yml" -p "$PROJECT" "$@"
+  docker-compose "${COMPOSE_FILES[@]}" -p "$PROJECT" "$@"
 }
 
 teardown() {
   local rc=$?
   set +e
   trap - EXIT INT TERM
+  if [ -n "$CAPTURE_PID" ]; then kill "$CAPTURE_PID" 2>/dev/null; wait "$CAPTURE_PID" 2>/dev/null; fi
   if [ "$COMPOSE_UP" = 1 ]; then
     ft_log "teardown: compose down"
-    timeout 180 env FT_RESULTS="${RESULTS:-/tmp}" FT_IMAGE=$IMAGE \
-      docker-compose -f "$SRC/docker/compose.yml" -p "$PROJECT" down --volumes --remove-orphans -t 20 \
+    timeout 180 env FT_RESULTS="${RESULTS:-/tmp}" FT_IMAGE=$IMAGE FT_KEYS="${KEYS:-/nonexistent}" \
+      docker-compose "${COMPOSE_FILES[@]}" -p "$PROJECT" down --volumes --remove-orphans -t 20 \
       >"$WORK/compose-down.log" 2>&1
   fi
   FT_ENGINE_LOG_COPY=$WORK/dockerd.log ft_engine_stop
-  if [ -n "$RESULTS" ] && [ "${FT_TEST_KEEP:-0}" != 1 ] && [ "$rc" -eq 0 ]; then rm -rf "$RESULTS"; fi
+  # The key store holds private keys: never left behind.
+  [ -n "$KEYS" ] && rm -rf "$(dirname "$KEYS")"
+  if [ "${FT_TEST_KEEP:-0}" != 1 ] && [ "$rc" -eq 0 ]; then
+    [ -n "$RESULTS" ] && rm -rf "$RESULTS"
+    [ -n "$SIM" ] && rm -rf "$SIM"
+    rm -f "$WORK/wire.pcap"
+  fi
   if [ "${FLOCKTRACK_DOCKER_CLEAN:-0}" = 1 ]; then rm -rf "$WORK/engine"; fi
   if [ "${#TIMES[@]}" -gt 0 ]; then
     echo "timings (s):"; for k in "${!TIMES[@]}"; do printf '  %-12s %s\n' "$k" "${TIMES[$k]}"; done
@@ -156,18 +189,56 @@ end_step image
 "$DOCKER" image ls "$IMAGE" --format 'image {{.Repository}}:{{.Tag}} {{.Size}}'
 "$DOCKER" image prune -f >/dev/null 2>&1 || true
 
+# ------------------------------------------------------------ oracle
+# The same scenario, law, agents and steps in-process, with the image's own
+# flocktrack: a lock-step run must match it bit for bit.
+SIM=$(mktemp -d "$WORK/sim.XXXXXX")
+chown 10001:10001 "$SIM"
+begin sim
+timeout 300 "$DOCKER" run --rm --network none -v "$SIM:/sim" "$IMAGE" flocktrack sim \
+  --scenario "/opt/flocktrack/scenarios/$SCENARIO.pbtxt" --law "$LAW" --agents "$AGENTS" --steps "$STEPS" \
+  --out /sim >"$WORK/sim.log" 2>&1 || { tail -n 20 "$WORK/sim.log"; echo "FAIL: flocktrack sim in the image"; exit 1; }
+end_step sim
+
+# ------------------------------------------------------------ key store
+if [ "$SECURE" = 1 ]; then
+  KEYS=$(mktemp -d "$WORK/keys.XXXXXX")/store
+  "$HOST_BIN/flocktrack" pki init "$KEYS" --agents "$AGENTS" >"$WORK/pki.log" 2>&1 \
+    || { cat "$WORK/pki.log"; echo "FAIL: flocktrack pki init"; exit 1; }
+  # The private keys are 0600: the store's owner must be the containers'
+  # user (compose's default FT_UID/FT_GID, the image's user).
+  chown -R 10001:10001 "$KEYS"
+  ft_log "key store: $KEYS ($AGENTS agent identities)"
+  # A volume left by an aborted run would hold its lock files.
+  "$DOCKER" volume rm -f "$LOCK_VOLUME" >/dev/null 2>&1 || true
+fi
+
 # ------------------------------------------------------------ compose run
 RESULTS=$(mktemp -d "$WORK/results.XXXXXX")
 chown 10001:10001 "$RESULTS"   # the image's user (compose default FT_UID/FT_GID)
 export FT_RESULTS=$RESULTS FT_IMAGE=$IMAGE FT_AGENTS=$AGENTS FT_STEPS=$STEPS \
        FT_SCENARIO=$SCENARIO FT_LAW=$LAW FT_DDS=$VENDOR
+[ "$SECURE" = 1 ] && export FT_KEYS=$KEYS
 begin compose
 COMPOSE_UP=1
+# Create the network and containers first, so that the capture on the
+# bridge sees the very first discovery datagram.
+timeout 300 docker-compose "${COMPOSE_FILES[@]}" -p "$PROJECT" up --no-build --no-start --scale agent="$AGENTS" \
+  >"$WORK/compose-create.log" 2>&1 || { tail -n 30 "$WORK/compose-create.log"; echo "FAIL: compose up --no-start"; exit 1; }
+if command -v tcpdump >/dev/null; then
+  net=$("$DOCKER" network inspect -f '{{.Id}}' "${PROJECT}_flock")
+  # No -p: a bridge in promiscuous mode hands tcpdump the frames it forwards
+  # between containers, not only those for the host.
+  tcpdump -i "br-${net:0:12}" -n -U -w "$WORK/wire.pcap" udp 2>"$WORK/tcpdump.err" &
+  CAPTURE_PID=$!
+  for _ in $(seq 50); do grep -q 'listening on' "$WORK/tcpdump.err" 2>/dev/null && break; sleep 0.1; done
+fi
 compose_rc=0
-timeout "$T_RUN" docker-compose -f "$SRC/docker/compose.yml" -p "$PROJECT" \
-  up --no-build --scale agent="$AGENTS" --abort-on-container-exit --exit-code-from world \
+timeout "$T_RUN" docker-compose "${COMPOSE_FILES[@]}" -p "$PROJECT" \
+  up --no-build --no-color --scale agent="$AGENTS" --abort-on-container-exit --exit-code-from world \
   >"$WORK/compose-up.log" 2>&1 || compose_rc=$?
 end_step compose
+if [ -n "$CAPTURE_PID" ]; then kill "$CAPTURE_PID" 2>/dev/null || true; wait "$CAPTURE_PID" 2>/dev/null || true; CAPTURE_PID=; fi
 if [ "$compose_rc" -ne 0 ]; then
   tail -n 60 "$WORK/compose-up.log"
   echo "FAIL: compose up exited $compose_rc (124 = timeout; log: $WORK/compose-up.log)"
@@ -206,4 +277,56 @@ if any(v != 0 for v in found):
     sys.exit(f"FAIL: neighbour_misses {found}")
 print("summary.json ok: neighbour_misses", found)
 EOF
-echo "PASS: compose run with $AGENTS agents ($VENDOR, $SCENARIO, $LAW, $STEPS steps)"
+cmp "$SIM/final_state.csv" "$RESULTS/final_state.csv" || { echo "FAIL: final_state.csv differs from flocktrack sim"; exit 1; }
+cmp "$SIM/metrics.csv" "$RESULTS/metrics.csv" || { echo "FAIL: metrics.csv differs from flocktrack sim"; exit 1; }
+echo "results: final_state.csv and metrics.csv bit-identical to flocktrack sim"
+
+# What the bridge carried. Endpoint announcements name their types
+# (flocktrack_idl::...) in plaintext unless DDS Security encrypts discovery.
+if [ -s "$WORK/wire.pcap" ]; then
+  datagrams=$(tcpdump -r "$WORK/wire.pcap" -n 2>/dev/null | wc -l)
+  plain=$(tcpdump -r "$WORK/wire.pcap" -n -A 2>/dev/null | grep -c 'flocktrack_idl::' || true)
+  echo "wire: $datagrams UDP datagrams on the bridge, $plain with an IDL type name in plaintext"
+  [ "$datagrams" -gt 1000 ] || { echo "FAIL: only $datagrams datagrams captured ($(cat "$WORK/tcpdump.err"))"; exit 1; }
+  if [ "$SECURE" = 1 ]; then
+    [ "$plain" = 0 ] || { echo "FAIL: $plain datagrams show IDL type names in plaintext: discovery not encrypted"; exit 1; }
+  else
+    # The secured check's own control: without security the names are there.
+    [ "$plain" -gt 0 ] || { echo "FAIL: unsecured, yet no datagram shows an IDL type name"; exit 1; }
+  fi
+elif [ "$SECURE" = 1 ]; then
+  echo "FAIL: no capture of the bridge ($(cat "$WORK/tcpdump.err" 2>/dev/null))"; exit 1
+fi
+
+# Security as each container saw it: its entrypoint's line ("DDS security
+# on: ..."), one per container, and the identities the agents claimed.
+secured=$(sed -n 's/^\([A-Za-z0-9_.-]*\) *| flocktrack-entrypoint: DDS security on.*/\1/p' "$WORK/compose-up.log" | sort -u)
+n_secured=$(printf '%s\n' "$secured" | grep -c . || true)
+if [ "$SECURE" = 1 ]; then
+  [ "$n_secured" = $((AGENTS + 1)) ] \
+    || { echo "FAIL: $n_secured of $((AGENTS + 1)) containers say DDS security is on:" $secured; exit 1; }
+  grep -q '^world_1 *| flocktrack-entrypoint: DDS security on: .*identity world' "$WORK/compose-up.log" \
+    || { echo "FAIL: the world does not say it runs as identity world"; exit 1; }
+  # The agents' identity lock files: the kernel drops an agent's lock when
+  # it exits, the file stays in the shared volume.
+  "$DOCKER" run --rm --network none -v "$LOCK_VOLUME:/locks:ro" "$IMAGE" \
+    sh -c 'stat -c "lock volume: mode %a, owner %u:%g" /locks; ls -1 /locks' >"$WORK/locks.txt" 2>&1 \
+    || { cat "$WORK/locks.txt"; echo "FAIL: cannot list the lock volume"; exit 1; }
+  head -n 1 "$WORK/locks.txt"
+  python3 - "$WORK/locks.txt" "$AGENTS" <<'EOF'
+import re, sys
+names = [l for l in open(sys.argv[1]).read().split("\n")[1:] if l]
+n = int(sys.argv[2])
+pattern = re.compile(r"flocktrack-security-d\d+-agent_(\d+)\.lock")
+claims = sorted((int(m.group(1)) for m in map(pattern.fullmatch, names) if m))
+others = [l for l in names if not pattern.fullmatch(l)]
+if claims != list(range(n)) or others:
+    sys.exit(f"FAIL: lock volume holds claims {claims} and {others}, want agent_0..agent_{n - 1} once each")
+print(f"identities: the {n} agent containers claimed agent_0..agent_{n - 1}, one each")
+EOF
+else
+  [ "$n_secured" = 0 ] || { echo "FAIL: unsecured run, yet containers say DDS security is on:" $secured; exit 1; }
+fi
+mode=plain; [ "$SECURE" = 1 ] && mode=secured
+echo "PASS: $mode compose run with $AGENTS agents ($VENDOR, $SCENARIO, $LAW, $STEPS steps)," \
+  "bit-identical to flocktrack sim"
