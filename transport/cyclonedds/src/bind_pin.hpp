@@ -6,7 +6,7 @@
 // option to change it (the older Internal/BindUnicastToInterfaceAddr is
 // gone: the string is not in libddsc.so.0.10.2). Only its transmit socket is
 // bound to the interface. So a loopback-only participant still listened on
-// every interface (issue 17, item 10).
+// every interface (10 of 15 UDP sockets were bound to 0.0.0.0).
 //
 // libddsc calls its own exported ddsrt_bind() through its PLT, so a
 // definition in the executable (bind_pin.cpp) takes its place. While a BindPin

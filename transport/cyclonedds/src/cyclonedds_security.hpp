@@ -1,4 +1,4 @@
-// DDS Security for the Cyclone DDS 0.10 backend (issue 14, docs/security.md).
+// DDS Security for the Cyclone DDS 0.10 backend (docs/security.md).
 // FLOCKTRACK_DDS_SECURITY=DIR names a key store made by `flocktrack pki init`;
 // the domain is then configured with Debian's plugins libdds_security_auth
 // (PKI-DH), _ac (signed governance and permissions) and _crypto

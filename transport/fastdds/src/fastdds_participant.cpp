@@ -43,7 +43,9 @@ namespace dds = eprosima::fastdds::dds;
 namespace rtps = eprosima::fastrtps::rtps;
 using eprosima::fastrtps::Duration_t;
 
-constexpr int kMaxInstances = 2048;  // DESIGN §6 trap: the default of 10 drops the 11th key
+// Fast DDS keyed topics default to max_instances = 10 and silently drop every
+// instance (agent id) past the 10th.
+constexpr int kMaxInstances = 2048;
 
 Duration_t seconds(double s) {
   const auto whole = static_cast<int32_t>(s);
@@ -151,7 +153,7 @@ void apply_common_qos(Q& q, const TopicQos& t) {
   q.resource_limits().max_samples = (t.keyed ? kMaxInstances : 1) * t.depth;
   q.resource_limits().allocated_samples = t.keyed ? 4 * t.depth : t.depth;
   q.resource_limits().extra_samples = 1;
-  q.data_sharing().off();  // no SHM segments (DESIGN §6: SHM trouble at n = 120)
+  q.data_sharing().off();  // no SHM: at n = 120 it left participants unready or aborted
   q.endpoint().history_memory_policy = rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
 }
 

@@ -1,4 +1,4 @@
-// DDS Security for the Fast DDS 2.9 backend (issue 14, docs/security.md).
+// DDS Security for the Fast DDS 2.9 backend (docs/security.md).
 // FLOCKTRACK_DDS_SECURITY=DIR names a key store made by `flocktrack pki init`;
 // the participant then authenticates with one of its identities (builtin
 // PKI-DH), enforces its signed governance and permissions (builtin

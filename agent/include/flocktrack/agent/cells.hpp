@@ -1,4 +1,4 @@
-// Range-limited discovery (DESIGN §4): space is cut into cubic cells; an
+// Range-limited discovery: space is cut into cubic cells; an
 // agent writes its state in its own cell's partition and reads the cells
 // that a ball of radius r + margin around it touches, so it hears the agents
 // that can be within r of it and not the whole flock.

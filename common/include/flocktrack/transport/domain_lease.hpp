@@ -1,5 +1,6 @@
 // Claims a DDS domain id for one run on this host, so that two concurrent
-// launches never share a domain (issue 17, item 9): the claim is an flock()
+// launches never share a domain (two runs on one domain interfered silently:
+// one "completed" with most of its agents dropped): the claim is an flock()
 // on <lock dir>/flocktrack-domain-<d>.lock (see LockFile), held as long as
 // the lease lives and dropped by the kernel if the launcher dies; the file is
 // removed on release. Only launchers take leases: a world or agent started

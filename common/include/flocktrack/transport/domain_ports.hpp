@@ -7,10 +7,10 @@
 // With the spec's domain gain of 250 a domain holds 119 participant indices;
 // a run of n agents probes n + 10 + slack of them, so larger runs spilled
 // into the next domain's ports and a participant on domain d − 1 answered
-// domain d's discovery (issue 17, item 8). Here the domain gain is 700: domain
-// d owns the ports [7400 + 700·d, 7400 + 700·d + 699], the participant
-// indices of up to kMaxParticipants fit in it, and its last two ports are its
-// Fast DDS discovery server's.
+// domain d's discovery (an agent on domain 190 joined a world on 191). Here
+// the domain gain is 700: domain d owns the ports [7400 + 700·d,
+// 7400 + 700·d + 699], the participant indices of up to kMaxParticipants fit
+// in it, and its last two ports are its Fast DDS discovery server's.
 #pragma once
 
 #include <cstdint>

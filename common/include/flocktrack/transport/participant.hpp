@@ -113,7 +113,8 @@ struct ParticipantConfig {
   // and participant indices where the backend needs it).
   int max_participants = 130;
   // Network. The default keeps every packet on loopback: bind to 127.0.0.1,
-  // no multicast, unicast discovery among localhost peers (DESIGN §6b).
+  // no multicast, unicast discovery among localhost peers (the host's other
+  // interfaces reach a real network; a run must not announce itself on it).
   // Containers set interface_address to their own interface (or "" for the
   // vendor's choice) and list peers by host name or address, or enable
   // multicast on the container bridge.

@@ -1,6 +1,7 @@
-// Message-load accounting of a distributed run (DESIGN §8): per step,
-// aggregated over agents, from the StepLoad each agent reports with its
-// control, beside the true neighbour count from ground truth.
+// Message-load accounting of a distributed run: per step, aggregated over
+// agents, from the StepLoad each agent reports with its control, beside the
+// true neighbour count from ground truth (the ideal a range-limited law's
+// received samples are measured against).
 #pragma once
 
 #include <cstdint>
