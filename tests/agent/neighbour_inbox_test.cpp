@@ -1,4 +1,4 @@
-// NeighbourInbox (issue 17, item 5): an agent keeps neighbour states of its
+// NeighbourInbox: an agent keeps neighbour states of its
 // current step k and of k + 1 only, so a forged far-future state can never
 // displace one it still needs, and a second, different state for a kept
 // (sender, step) is rejected instead of silently replacing the first.
@@ -64,7 +64,7 @@ TEST(NeighbourInbox, RejectsEveryStepBeyondTheNext) {
 }
 
 TEST(NeighbourInbox, AFarFutureStateDoesNotDisplaceTheCurrentOne) {
-  // The attack of issue 17 item 5: a step far ahead used to take the newest-state slot.
+  // A regression test: a forged step far ahead used to take the newest-state slot and stall the run.
   NeighbourInbox inbox = inbox_at(5);
   EXPECT_EQ(inbox.offer(state(7, 105)), Offer::OutOfStep);
   EXPECT_EQ(inbox.offer(state(7, 5)), Offer::Kept);

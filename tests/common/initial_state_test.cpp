@@ -1,4 +1,5 @@
-// random_initial_state against its spec (issue 2, item 5), recomputed here:
+// random_initial_state against its spec (fixed so that any implementation
+// reproduces the same initial state from the seed), recomputed here:
 //   std::mt19937_64 rng(seed); for i in 0..n−1, for d in 0..m−1:
 //     u = (rng() >> 11) · 2^-53;  q_i[d] = lo + (hi − lo)·u
 //   velocities 0, ids 0..n−1.

@@ -99,8 +99,9 @@ TEST(NeighbourGrid, VerySpreadOut) {
 }
 
 TEST(NeighbourGrid, SpreadThatOverflowsADouble) {
-  // Issue 17.1: at ±1e308 the spread hi − lo is +inf, and the cell-count loop
-  // used to double the cell side forever. Finite positions must always end.
+  // A regression test: at ±1e308 the spread hi − lo is +inf, and the
+  // cell-count loop used to double the cell side forever (a run hung).
+  // Finite positions must always end.
   const double big = std::numeric_limits<double>::max();
   for (int dims : {2, 3}) {
     std::vector<AgentState> agents(6);

@@ -180,11 +180,12 @@ TEST(FuzzMessages, ControlCheck) {
   EXPECT_GT(t.rejected, 0);
 }
 
-// Issue 14 (wrong counts): a control whose neighbour count no flock can have
-// (negative, or more than the other agents) passes check_control as Inexact
-// when its u is within the bound, and world_node.cpp's miss count then
-// computes truth − count: INT32_MIN overflows (undefined behaviour), −10^6
-// adds a million misses: check_control rejects it.
+// Found by fuzzing (wrong counts): a control whose neighbour count no flock
+// can have (negative, or more than the other agents) used to pass
+// check_control as Inexact when its u was within the bound, and
+// world_node.cpp's miss count then computed truth − count: INT32_MIN
+// overflowed (undefined behaviour), −10^6 added a million misses.
+// check_control rejects it.
 TEST(FuzzMessages, ImpossibleNeighbourCountIsRejected) {
   const RunModel tiny = io::load_scenario_file(source_dir() / "tests/data/tiny.pbtxt");
   world::Simulation sim(tiny, Law::MultiCom,

@@ -1,5 +1,5 @@
 // read_file_capped: the one reader of scenario and CSV files, with a cap on
-// their size (issue 17.2: /dev/zero as a scenario grew past 2 GB).
+// their size (without it, /dev/zero as a scenario grew past 2 GB).
 #include "flocktrack/io/read_file.hpp"
 
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// Issue 17.13: after a crash every output file is whole up to the last
+// After a crash every output file is whole up to the last
 // recorded step (metrics.csv lagged record.pb by up to 256 steps and ended in
 // a torn line), and check_record tells a whole record, a crashed run's
 // truncated one and a file that is not a record (an all-zero file read as

@@ -1,6 +1,7 @@
-// What a scenario may ask for (issue 17.3, 17.14, 17.17): its name (which
-// names the output folder), the work of the run (agents, steps, density), and
-// which files its replay target may open.
+// What a scenario may ask for: its name (which names the output folder; a
+// name like "/../../x" escaped out/, invalid UTF-8 broke the report), the
+// work of the run (agents, steps, density: 10^6 agents in a 90 m box once
+// took minutes and gigabytes), and which files its replay target may open.
 #include <gtest/gtest.h>
 #include <unistd.h>
 

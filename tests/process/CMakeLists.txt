@@ -23,7 +23,7 @@ foreach(b IN LISTS FLOCKTRACK_BACKENDS)
     flocktrack_process_test(process.lockstep_equal.${b}.${law} lockstep_equal.sh process 1500
       ${law} ${domain} 30 300 ${b} ${b})
   endforeach()
-  # Law consensus on the domains 35.. (its own range, issue 15).
+  # Law consensus on the domains 35.. (its own range).
   list(FIND FLOCKTRACK_BACKENDS ${b} backend_index)
   math(EXPR consensus_domain "35 + ${backend_index}")
   flocktrack_process_test(process.lockstep_equal.${b}.consensus lockstep_equal.sh process 1500

@@ -1,4 +1,4 @@
-# The target from outside (issue 15, section 4): a world with
+# The target from outside: a world with
 # --target-from-topic fed by `flocktrack target`. Domains 10 and 11; no other
 # test uses them. include()d from tests/process/CMakeLists.txt.
 list(GET FLOCKTRACK_BACKENDS 0 external_target_dds)

@@ -19,7 +19,8 @@ foreach(b IN LISTS FLOCKTRACK_BACKENDS)
   math(EXPR silent "77 + ${i}")
   # 30 agents x 300 steps on two busy cores, one agent stopped 15 s mid-run.
   flocktrack_process_test(process.faults.paused.${b} lockstep_paused.sh process 1500 ${paused} ${b} 30 300 15)
-  # 10% of every UDP datagram dropped (issue 13), in a network namespace of the test's own (needs iptables).
+  # 10% of every UDP datagram dropped, in a network namespace of the test's own (needs iptables): in lock-step,
+  # loss must cost time, never correctness.
   flocktrack_process_test(process.faults.loss.${b} lockstep_loss.sh process 1500 ${loss} ${b} 20 200 0.10)
   flocktrack_process_test(process.faults.late_joiner.${b} late_joiner.sh process 900 ${late} ${b} 20 200 8)
   # --join K@T in lock-step: bit-identical to flocktrack sim --join (Single-CoM: every agent hears the joiners).

@@ -1,4 +1,4 @@
-# Real-time mode (issue 13): real processes on their own clocks, the world on
+# Real-time mode: real processes on their own clocks, the world on
 # its scaled wall clock; the launcher's faults. Domains 20..29 and 36..39, no
 # other test uses them (RESOURCE_LOCK dds runs these one at a time, so the
 # join tests reuse 20..21). include()d at the end of tests/process/CMakeLists.txt.

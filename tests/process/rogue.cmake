@@ -1,4 +1,4 @@
-# A rogue participant on the run's domain (issue 17, items 4-7): each test
+# A rogue participant on the run's domain: each test
 # starts flocktrack-rogue in one attack mode against a real 6-agent run
 # (rogue_*.sh, rogue_publisher.cpp). Domains 53..59 and 64, no other test uses
 # them. include()d at the end of tests/process/CMakeLists.txt, after
@@ -15,7 +15,7 @@ flocktrack_process_test(process.rogue.joins_before rogue_joins.sh process 600 59
 # agents take a status only from the world's participant.
 flocktrack_process_test(process.rogue.copied_status rogue_status.sh process 600 64 ${rogue_dds} copied-status)
 
-# Impostors (issue 14): states and controls under real agents' ids from a
+# Impostors: states and controls under real agents' ids from a
 # participant that does not hold them. Forged velocities (Multi-CoM and
 # Single-CoM), forged positions (once the agent waited forever: a forged q,
 # kept first, made the true state "conflicting"), replayed old samples and a

@@ -1,4 +1,4 @@
-// flocktrack-rogue: a misbehaving participant for tests (issue 17). It joins
+// flocktrack-rogue: a misbehaving participant for tests. It joins
 // a run's DDS domain from outside the run and reproduces one attack per
 // --mode until --seconds have passed:
 //   invalid         NeighbourState samples with NaN, inf and absurd values in partition "all"
@@ -7,7 +7,7 @@
 //   future-step     on every NeighbourState(j, k) it overhears, the same values as step k + 100
 //   forged-state    agent j's state of step k, --offset off in the x of q or p (--field):
 //                   --ahead 1: from j's Body(k), before j itself can send it; --ahead 0: from
-//                   j's own NeighbourState(k), after it (the attack of issue 17 item 7)
+//                   j's own NeighbourState(k), after it (once unseen: the check covered ids only)
 //   forged-status   RunStatus{random run id, Aborted}
 //   copied-status   RunStatus{the run's own id (read from ft_config), Aborted}
 //   forged-joins    --count JoinRequests with random tokens (pid 0, host "rogue": not a local agent)

@@ -1,4 +1,4 @@
-# 3-D (issue 15, section 2): the distributed runtime bit-identical to
+# 3-D: the distributed runtime bit-identical to
 # `flocktrack sim` on a dense 3-D flock, Multi-CoM over Fast DDS (3-D cells
 # and regions, an obstacle sphere). Domain 30; no other test uses it.
 # include()d from tests/process/CMakeLists.txt.

@@ -1,5 +1,6 @@
-# Wire bytes (issue 4, item 2): a run with the world and every agent in a
-# network namespace of its own (bench/load/netns_run.sh, docs/wire-bytes.md).
+# Wire bytes (what crossed each host's interface, DDS overhead included): a
+# run with the world and every agent in a network namespace of its own
+# (bench/load/netns_run.sh, docs/wire-bytes.md).
 # include()d from tests/process/CMakeLists.txt after flocktrack_process_test()
 # is defined. Needs root for the namespaces; the script exits 77 (skipped)
 # otherwise.

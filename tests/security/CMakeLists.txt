@@ -1,4 +1,4 @@
-# DDS Security (issue 14, docs/security.md): the key store of `flocktrack pki
+# DDS Security (docs/security.md): the key store of `flocktrack pki
 # init` and secured runs on each vendor. Real processes over real DDS: label
 # process, one at a time (RESOURCE_LOCK dds). Domains 47..52, no other test
 # uses them.

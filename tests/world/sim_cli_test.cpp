@@ -248,7 +248,7 @@ TEST(SimCli, InitialStateFileRun) {
 
 
 TEST(SimCli, InitialStateOfOverflowingSpreadStopsWithStateDiverged) {
-  // Issue 17.1: this ran forever (the neighbour grid's loop).
+  // A regression test: with qx = ±1e308 the neighbour grid's cell loop never ended.
   const auto dir = scratch_dir();
   write_text(dir / "huge.csv", "id,qx,qy,px,py\n0,-1e308,0,0,0\n1,1e308,0,0,0\n");
   const Result r = run(dir, "sim --scenario " + quoted(scenario_path("sine")) + " --initial " +
@@ -296,7 +296,7 @@ TEST(SimCli, RunawayStateStopsAtTheLastGoodStep) {
 
 
 TEST(RecordCli, WholeTruncatedAndGarbage) {
-  // Issue 17.13: nothing read record.pb; an all-zero file must not pass.
+  // Nothing used to read record.pb; an all-zero file must not pass as a record.
   const auto dir = scratch_dir();
   ASSERT_EQ(run(dir, "sim --scenario " + quoted(tiny_path()) + " --out " + quoted(dir / "run")).exit_code, 0);
   const Result whole = run(dir, "record " + quoted(dir / "run"));
@@ -331,7 +331,7 @@ TEST(RecordCli, WholeTruncatedAndGarbage) {
 
 
 TEST(ReportCli, ACrashedRunsFolderWithoutSummaryIsReportedWhereItStops) {
-  // Issue 17.13: a world killed mid-run leaves no summary.json and cut files;
+  // A world killed mid-run leaves no summary.json and cut files;
   // `flocktrack report` refused the folder. It reads the run from record.pb.
   const auto dir = scratch_dir();
   const auto run_dir = dir / "run";

@@ -174,7 +174,7 @@ TEST(Simulation, RejectsBadInput) {
 
 
 TEST(Simulation, InitialStateOutOfBoundsIsStateDiverged) {
-  // Issue 17.1: --initial with qx = ±1e308 hung the neighbour search.
+  // A regression test: --initial with qx = ±1e308 hung the neighbour search.
   const RunModel s = tiny();
   for (const auto& [q, p, message] :
        {std::tuple{Vec(-1e308, 0, 0), Vec::Zero().eval(), "agent 1 position qx = -1e+308 is beyond its bound"},
@@ -198,7 +198,7 @@ TEST(Simulation, InitialStateOutOfBoundsIsStateDiverged) {
 }
 
 TEST(Simulation, AdvanceToAnAbsurdStateThrowsAndKeepsTheLastGoodState) {
-  // Issue 17.4: a control of 1e300 was integrated as if it were a force.
+  // A regression test: a control of 1e300 was integrated as if it were a force.
   const RunModel s = tiny();
   Simulation sim(s, Law::NoCom, initial_of(s));
   sim.step();

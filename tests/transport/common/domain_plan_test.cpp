@@ -1,5 +1,5 @@
-// The vendor-neutral isolation pieces of the transport layer (issue 17,
-// items 8, 9 and 15): the domain port plan both backends configure, the
+// The vendor-neutral isolation pieces of the transport layer, which keep
+// concurrent runs apart: the domain port plan both backends configure, the
 // lock files that claim participant indices and domains, and DomainLease.
 // Pure or file-system only: no DDS here.
 #include <gtest/gtest.h>

@@ -295,7 +295,7 @@ TEST(CycloneDdsConfig, DefaultConfigPinsLoopbackWithoutMulticast) {
   EXPECT_NE(ft::cyclonedds_config_xml(c).find("<MaxAutoParticipantIndex>137<"), std::string::npos);
 }
 
-// Issue 17, item 8: both vendors map a domain to the same ports, and with the
+// Both vendors map a domain to the same ports, and with the
 // project's domain gain (700, not the spec's 250) every index of a large run
 // stays inside its own domain's ports.
 TEST(CycloneDdsConfig, UsesTheProjectsPortPlan) {
@@ -332,7 +332,7 @@ TEST(CycloneDdsConfig, ContainerModeUsesGivenPeersAndInterface) {
   EXPECT_NE(ft::cyclonedds_config_xml(c).find("<NetworkInterface name=\"eth1\"/>"), std::string::npos);
 }
 
-// Network hygiene (DESIGN §6b, issue 17 item 10): in the default
+// Network hygiene (no packet may leave loopback by default): in the default
 // configuration every UDP socket of this process is bound to 127.0.0.1 (Cyclone
 // 0.10 binds its receive sockets to the wildcard by itself: bind_pin.hpp),
 // none IPv6, and discovery still works over loopback.

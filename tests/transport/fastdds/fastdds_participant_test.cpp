@@ -415,8 +415,9 @@ class TempDir {
 
 }  // namespace
 
-// Issue 17, item 15: the participant index lock file is not world-writable
-// (whatever the umask) and is gone once the participant is.
+// The participant index lock file is not world-writable (whatever the umask)
+// and is gone once the participant is (they were 0666 and piled up in the
+// temp folder).
 TEST(FastddsParticipant, IndexLockFileIsSafeAndRemoved) {
   TempDir dir;
   ::setenv("FLOCKTRACK_FASTDDS_TUNING", ("id_dir=" + dir.path()).c_str(), 1);
@@ -438,7 +439,7 @@ TEST(FastddsParticipant, IndexLockFileIsSafeAndRemoved) {
   ::unsetenv("FLOCKTRACK_FASTDDS_TUNING");
 }
 
-// Issue 17, item 15: the discovery server's XML does not outlive its start
+// The discovery server's XML does not outlive its start
 // (so nothing is left in the temp folder however the run ends).
 TEST(FastddsDiscoveryServer, LeavesNoXmlBehind) {
   TempDir dir;
@@ -455,7 +456,7 @@ TEST(FastddsDiscoveryServer, LeavesNoXmlBehind) {
   EXPECT_TRUE(dir.files("flocktrack-fastdds-server-").empty());
 }
 
-// Issue 17, item 8: ids or sizes whose ports would leave the domain's slice
+// Ids or sizes whose ports would leave the domain's slice
 // are refused, naming the values.
 TEST(FastddsParticipant, DomainPlanIsEnforced) {
   ft::ParticipantConfig c;
@@ -472,7 +473,7 @@ TEST(FastddsParticipant, DomainPlanIsEnforced) {
   EXPECT_THROW(ft::create_fastdds_participant(c), std::invalid_argument);
 }
 
-// Issue 17, item 8: a participant that probes the indices of a large run
+// A participant that probes the indices of a large run
 // (max participants 130, the agent's default) on domain d - 1 never meets
 // one on domain d. With the spec's domain gain of 250 its probes reached d's
 // first indices and the two matched. The prober is a child process (Fast DDS
