@@ -1,6 +1,6 @@
 // Theorem 1 (Sec. III-B) in 3-D free space, with only flocktrack::common:
 // the flock of the 3-D reference scenarios sine3d_free / circle3d_free
-// (../shared/scenarios/README.md: n = 120 in [0, 90]³, seed 20090512, the
+// (scenarios/*3d_free.pbtxt: n = 120 in [0, 90]³, seed 20090512, the
 // reference lattice and gains, the target's 2-D motion at z = 45).
 // Averaging eq. (13) over all agents, the α terms cancel pairwise in every
 // axis (φ_α(·)n_ij is odd in i↔j, a_ij symmetric), leaving eq. (18):

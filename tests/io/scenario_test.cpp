@@ -74,7 +74,7 @@ TEST(Scenario, OtherReferenceFilesLoad) {
   EXPECT_EQ(cf.steps, 2500);
 }
 
-// The 3-D variants (../shared/scenarios/README.md): the 2-D scenario's values
+// The 3-D variants (scenarios/sine3d*.pbtxt, circle3d*.pbtxt): the 2-D scenario's values
 // with m = 3, spheres at z = 45, the target's 2-D motion at z = 45, no gap
 // count; their free variants without obstacles. tests/common's Theorem 1 in
 // 3-D writes these values out, so this pins them.
