@@ -2,11 +2,10 @@
 # Sets up, builds and runs every test: the fast unit tests (with the bounded
 # fuzz harness, label fuzz), then the process-level tests (real processes
 # over real DDS), the slow end-to-end run and the docker test.
-# The sanitizer stage builds with AddressSanitizer + UndefinedBehaviorSanitizer
-# (`cmake --preset asan`, build-asan/) and runs the unit tests and a
-# representative subset of process tests; not yet part of the full run (its
-# CI cost is still to be measured).
-#   scripts/test.sh          everything but the sanitizer stage (what CI runs)
+# Last, the sanitizer stage builds with AddressSanitizer +
+# UndefinedBehaviorSanitizer (`cmake --preset asan`, build-asan/) and runs the
+# unit tests and a representative subset of process tests under them.
+#   scripts/test.sh          everything (what CI runs)
 #   scripts/test.sh --fast   the unit tests only
 #   scripts/test.sh --asan   the sanitizer stage only
 set -euo pipefail
@@ -36,7 +35,12 @@ asan_stage() {
   # agent's stderr); any file there fails the stage. exitcode 86: never one
   # of the programs' own codes.
   local reports; reports="$(mktemp -d)"
-  export ASAN_OPTIONS="detect_leaks=1:exitcode=86:strict_string_checks=1:log_path=$reports/asan"
+  # new_delete_type_mismatch=0: Debian's libfastrtps 2.9 deletes every
+  # RTPSWriter/RTPSReader through a base of another size than it allocated
+  # (its statistics mixin, StatisticsWriterImpl), in the library alone; with
+  # the check on, every Fast DDS process aborts the first time it deletes an
+  # endpoint. Every other ASan and UBSan check stays on.
+  export ASAN_OPTIONS="detect_leaks=1:exitcode=86:strict_string_checks=1:new_delete_type_mismatch=0:log_path=$reports/asan"
   export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:exitcode=86:log_path=$reports/ubsan"
   local status=0
   run_label build-asan unit -j 2 || status=$?
@@ -63,3 +67,4 @@ run_label build slow
 run_label build docker
 run_label build multihost
 run_label build swarm
+asan_stage

@@ -18,6 +18,7 @@
 #include "flocktrack/target/motion.hpp"
 #include "flocktrack/transport/id_owners.hpp"
 #include "flocktrack/world/agent_liveness.hpp"
+#include "identity_checks.hpp"
 #include "flocktrack/world/load_accounting.hpp"
 #include "flocktrack/world/simulation.hpp"
 
@@ -143,20 +144,13 @@ class RealtimeSession {
   }
 
   void take_joins() {
-    joins_.clear();
-    join_senders_.clear();
-    join_reader_->take(joins_, &join_senders_);
-    for (std::size_t i = 0; i < joins_.size(); ++i) admit(joins_[i], join_senders_[i]);
+    world::take_joins(*join_reader_, [&](const transport::JoinRequest& j, const ParticipantKey& sender) { admit(j, sender); });
   }
 
   // The id goes to the participant that asked (its key), one id per participant.
   void admit(const transport::JoinRequest& j, const ParticipantKey& sender) {
     if (tokens_.count(j.token)) return;
-    if (const std::string why = owners_.refusal(sender); !why.empty()) {
-      if (refused_.insert(j.token).second)
-        spdlog::warn("world: refused a join request from pid {} on {}: {}", j.pid, j.host, why);
-      return;
-    }
+    if (join_refused(owners_, refused_, j, sender)) return;
     const int capacity = n_ + (sim_ ? rt_.late_joins : 0);
     if (static_cast<int>(slots_.size()) >= capacity) {
       if (refused_.insert(j.token).second)
@@ -345,15 +339,6 @@ class RealtimeSession {
     world_counters_ = now_counters;
   }
 
-  // A control for an id another participant holds: counted, logged once per sender.
-  void reject_impostor(const Control& c, const ParticipantKey& sender) {
-    ++rejected_;
-    ++impostor_controls_;
-    if (impostors_.insert(sender).second)
-      spdlog::warn("world: rejected a control for id {} (step {}) from participant {}, which does not hold that id; "
-                   "further ones from it are counted only",
-                   c.id, c.step, transport::key_text(sender));
-  }
 
   void take_controls(int k) {
     incoming_.clear();
@@ -362,7 +347,8 @@ class RealtimeSession {
     for (std::size_t i = 0; i < incoming_.size(); ++i) {
       const Control& c = incoming_[i];
       if (owners_.check(c.id, control_senders_[i]) == Ownership::Impostor) {
-        reject_impostor(c, control_senders_[i]);
+        ++rejected_;
+        impostors_.reject(c, control_senders_[i]);
         continue;
       }
       if (c.id < 0 || c.id >= static_cast<int>(slots_.size()) || slots_[c.id].dropped) continue;  // gone or unknown
@@ -483,7 +469,7 @@ class RealtimeSession {
     extras.integer("controls_received", controls_received_);
     extras.integer("controls_missed", controls_missed_);
     extras.integer("controls_rejected", rejected_);
-    extras.integer("controls_from_impostors", impostor_controls_);
+    extras.integer("controls_from_impostors", impostors_.count());
     extras.raw("world_lag_ms_p95", optional_number(lag_.percentile(0.95)));
     extras.raw("world_lag_ms_max", optional_number(lag_.percentile(1.0)));
     extras.integers("dropped_agents", dropped_);
@@ -523,9 +509,8 @@ class RealtimeSession {
   std::set<std::uint64_t> refused_;
   std::vector<transport::RunConfig> foreign_;
   transport::IdOwners owners_;
-  std::set<ParticipantKey> impostors_;  // senders already logged
-  std::vector<transport::JoinRequest> joins_;
-  std::vector<ParticipantKey> join_senders_, control_senders_;
+  ImpostorControls impostors_;
+  std::vector<ParticipantKey> control_senders_;
   std::vector<Control> incoming_;
   std::map<std::uint32_t, std::vector<int>> truth_;  // body step -> true neighbour count by id
 
@@ -543,7 +528,7 @@ class RealtimeSession {
   AgeHistogram control_age_, lag_;
   double recall_sum_ = 0, tick_recall_sum_ = 0;
   std::int64_t recall_n_ = 0, tick_recall_n_ = 0;
-  std::int64_t controls_received_ = 0, controls_missed_ = 0, rejected_ = 0, impostor_controls_ = 0;
+  std::int64_t controls_received_ = 0, controls_missed_ = 0, rejected_ = 0;
   std::vector<int> dropped_;
   std::set<int> reported_bad_;
 };

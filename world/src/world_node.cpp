@@ -15,6 +15,7 @@
 #include "flocktrack/target/motion.hpp"
 #include "flocktrack/transport/id_owners.hpp"
 #include "flocktrack/world/agent_liveness.hpp"
+#include "identity_checks.hpp"
 #include "flocktrack/world/control_check.hpp"
 #include "flocktrack/world/join_placement.hpp"
 #include "flocktrack/world/load_accounting.hpp"
@@ -136,20 +137,13 @@ class WorldSession {
   }
 
   void take_joins() {
-    joins_.clear();
-    join_senders_.clear();
-    join_reader_->take(joins_, &join_senders_);
-    for (std::size_t i = 0; i < joins_.size(); ++i) admit(joins_[i], join_senders_[i]);
+    world::take_joins(*join_reader_, [&](const transport::JoinRequest& j, const ParticipantKey& sender) { admit(j, sender); });
   }
 
   // The id goes to the participant that asked (its key), one id per participant.
   void admit(const transport::JoinRequest& j, const ParticipantKey& sender) {
     if (tokens_.count(j.token)) return;
-    if (const std::string why = owners_.refusal(sender); !why.empty()) {
-      if (refused_.insert(j.token).second)
-        spdlog::warn("world: refused a join request from pid {} on {}: {}", j.pid, j.host, why);
-      return;
-    }
+    if (join_refused(owners_, refused_, j, sender)) return;
     if (static_cast<int>(slots_.size()) >= capacity()) {
       if (refused_.insert(j.token).second)
         spdlog::warn("world: refused a join request from pid {} on {}: all {} slots are taken ({} refused so far)",
@@ -453,7 +447,10 @@ class WorldSession {
   }
 
   void judge(StepState& s, const Control& c, const ParticipantKey& sender, int k) {
-    if (owners_.check(c.id, sender) == Ownership::Impostor) return reject_impostor(c, sender);
+    if (owners_.check(c.id, sender) == Ownership::Impostor) {
+      ++rejected_;
+      return impostors_.reject(c, sender);
+    }
     if (c.step != static_cast<std::uint32_t>(k)) {
       // 64-bit: a control for step 2^32 - 1 must not wrap to "the last step" (a late repeat).
       if (c.step + 1ull != static_cast<std::uint64_t>(k)) return reject(c, "a control for step " + std::to_string(c.step));
@@ -487,15 +484,6 @@ class WorldSession {
                    what, c.id, c.step, c.u[0], c.u[1], c.u[2]);
   }
 
-  // A control for an id another participant holds: counted, logged once per sender.
-  void reject_impostor(const Control& c, const ParticipantKey& sender) {
-    ++rejected_;
-    ++impostor_controls_;
-    if (impostors_.insert(sender).second)
-      spdlog::warn("world: rejected a control for id {} (step {}) from participant {}, which does not hold that id; "
-                   "further ones from it are counted only",
-                   c.id, c.step, transport::key_text(sender));
-  }
 
   // Drops agents whose process is gone (or, remote, silent past the deadline,
   // or sending only rejected controls); true when the step's counts changed.
@@ -586,7 +574,7 @@ class WorldSession {
     extras.integer("controls_exact", exact_);
     extras.integer("controls_inexact", inexact_);
     extras.integer("controls_rejected", rejected_);
-    extras.integer("controls_from_impostors", impostor_controls_);
+    extras.integer("controls_from_impostors", impostors_.count());
     extras.integer("body_resends", body_resends_);
     extras.integer("join_requests_refused", static_cast<std::int64_t>(refused_.size()));
     extras.number("join_s", std::chrono::duration<double>(stepping_start_ - run_start_).count());
@@ -624,10 +612,9 @@ class WorldSession {
   std::map<std::uint64_t, int> tokens_;
   std::set<std::uint64_t> refused_;
   transport::IdOwners owners_;
-  std::set<ParticipantKey> impostors_;  // senders already logged
+  ImpostorControls impostors_;
   std::vector<transport::RunConfig> foreign_;
-  std::vector<transport::JoinRequest> joins_;
-  std::vector<ParticipantKey> join_senders_, control_senders_;
+  std::vector<ParticipantKey> control_senders_;
 
   std::optional<Simulation> sim_;
   std::optional<io::RunRecorder> recorder_;
@@ -639,7 +626,7 @@ class WorldSession {
   HealthyStepTime step_time_;
   double first_step_s_ = 0.0;
   std::string reason_;
-  std::int64_t misses_ = 0, exact_ = 0, inexact_ = 0, rejected_ = 0, impostor_controls_ = 0, body_resends_ = 0;
+  std::int64_t misses_ = 0, exact_ = 0, inexact_ = 0, rejected_ = 0, body_resends_ = 0;
   std::vector<int> dropped_, joined_late_;
   std::set<int> reported_bad_;
 };

@@ -48,7 +48,11 @@ struct TopicTraits;
 //               type            id          DDS topic name   rel.   t-local depth keyed
 FLOCKTRACK_TOPIC(JoinRequest,    Join,       "ft_join",       true,  true,   1,    true)   // key: token
 FLOCKTRACK_TOPIC(Assignment,     Assignment, "ft_assignment", true,  true,   1,    true)   // key: token
-FLOCKTRACK_TOPIC(RunConfig,      Config,     "ft_config",     true,  true,   1,    false)
+// Depth 4, unkeyed: a reader keeps the last configurations of every world on
+// the domain, not only the newest one (with depth 1 the world's own, written
+// last, could push another world's out of its reader before it looked, and
+// the two worlds went unnoticed).
+FLOCKTRACK_TOPIC(RunConfig,      Config,     "ft_config",     true,  true,   4,    false)
 FLOCKTRACK_TOPIC(RunStatus,      Status,     "ft_status",     true,  true,   1,    false)
 FLOCKTRACK_TOPIC(Body,           Body,       "ft_body",       false, false,  2,    true)   // key: id
 FLOCKTRACK_TOPIC(NeighbourState, State,      "ft_state",      false, false,  2,    true)   // key: id
