@@ -290,6 +290,16 @@ class Session {
   // Takes whatever arrived on every topic; returns Ended/Failed when the run
   // is over for us.
   Wait take_all() {
+    if (const Wait w = take_statuses(); w != Wait::Ready) return w;
+    if (ended_ || stop_.load()) return Wait::Ended;
+    take_assignments();
+    if (const Wait w = take_bodies(); w != Wait::Ready) return w;
+    // No state before the roster: until it comes they wait in the readers.
+    if (exchange_ && exchange_->update_roster()) take_states();
+    return Wait::Ready;
+  }
+
+  Wait take_statuses() {
     statuses_.clear();
     status_senders_.clear();
     status_reader_->take(statuses_, &status_senders_);
@@ -319,39 +329,42 @@ class Session {
                     std::to_string(s.step) + " without it); exiting");
       if (s.phase != RunPhase::Running) ended_ = true;
     }
-    if (ended_ || stop_.load()) return Wait::Ended;
+    return Wait::Ready;
+  }
 
+  void take_assignments() {
+    if (!assignment_reader_) return;
     assignments_.clear();
     assignment_senders_.clear();
-    if (assignment_reader_) assignment_reader_->take(assignments_, &assignment_senders_);
+    assignment_reader_->take(assignments_, &assignment_senders_);
     for (std::size_t i = 0; i < assignments_.size(); ++i)
       if (assignments_[i].token == token_ && assignment_senders_[i] == world_) id_ = assignments_[i].id;
+  }
 
-    if (body_reader_) {
-      bodies_.clear();
-      body_senders_.clear();
-      body_reader_->take(bodies_, &body_senders_);
-      for (std::size_t i = 0; i < bodies_.size(); ++i) {
-        const Body& b = bodies_[i];
-        if (body_senders_[i] != world_) continue;  // only the world moves us
-        // Repeats of older steps; the first body may be of any step (a late joiner's).
-        if (b.id != id_ || (any_body_ && b.step != k_)) continue;
-        // A body the world cannot have sent: a huge expected_neighbours would wait forever.
-        if (!plausible(b.q) || !plausible(b.p) || !plausible(b.target_q) || !plausible(b.target_p) || !plausible(b.cell_origin) ||
-            b.expected_neighbours < 0 || b.expected_neighbours >= static_cast<std::int32_t>(config_.agents) ||
-            b.alive < 1 || b.alive > static_cast<std::int32_t>(config_.agents))
-          return fail("the world sent an implausible body (step " + std::to_string(b.step) + ")");
-        world_seen_ = Clock::now();
-        // A second Body(k) is a repeat, or a revision after a neighbour was dropped.
-        body_ = b;
-        have_body_ = true;
-        if (!any_body_ && b.step != k_) spdlog::info("agent {}: joins the running flock at step {}", id_, b.step);
-        k_ = b.step;
-        any_body_ = true;
-      }
+  Wait take_bodies() {
+    if (!body_reader_) return Wait::Ready;
+    bodies_.clear();
+    body_senders_.clear();
+    body_reader_->take(bodies_, &body_senders_);
+    for (std::size_t i = 0; i < bodies_.size(); ++i) {
+      const Body& b = bodies_[i];
+      if (body_senders_[i] != world_) continue;  // only the world moves us
+      // Repeats of older steps; the first body may be of any step (a late joiner's).
+      if (b.id != id_ || (any_body_ && b.step != k_)) continue;
+      // A body the world cannot have sent: a huge expected_neighbours would wait forever.
+      if (!plausible(b.q) || !plausible(b.p) || !plausible(b.target_q) || !plausible(b.target_p) ||
+          !plausible(b.cell_origin) || b.expected_neighbours < 0 ||
+          b.expected_neighbours >= static_cast<std::int32_t>(config_.agents) || b.alive < 1 ||
+          b.alive > static_cast<std::int32_t>(config_.agents))
+        return fail("the world sent an implausible body (step " + std::to_string(b.step) + ")");
+      world_seen_ = Clock::now();
+      // A second Body(k) is a repeat, or a revision after a neighbour was dropped.
+      body_ = b;
+      have_body_ = true;
+      if (!any_body_ && b.step != k_) spdlog::info("agent {}: joins the running flock at step {}", id_, b.step);
+      k_ = b.step;
+      any_body_ = true;
     }
-    // No state before the roster: until it comes they wait in the readers.
-    if (exchange_ && exchange_->update_roster()) take_states();
     return Wait::Ready;
   }
 

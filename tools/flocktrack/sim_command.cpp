@@ -29,6 +29,16 @@ struct SimSetup {
   int join_count = 0, join_step = -1;
 };
 
+// --join K@T: K joiners at the first step at or after T, as `flocktrack run` does.
+void read_join(const std::string& text, SimSetup& s) {
+  if (s.law == Law::Consensus) throw io::UsageError("--join does not work with law consensus (not modelled)");
+  const Fault f = parse_fault("join", text, false, 10000, " (at most 10000 joiners)", s.scenario.steps * s.scenario.dt);
+  if (f.at_s <= 0.0) throw io::UsageError("--join " + text + ": T must be > 0 (at 0, use --agents)");
+  s.join_count = f.count;
+  s.join_step = world::first_step_at(f.at_s, s.scenario.dt);
+  if (s.join_step >= s.scenario.steps) throw io::UsageError("--join " + text + ": T falls after the run's last step");
+}
+
 // Throws io::UsageError, io::ScenarioError or io::CsvError.
 SimSetup parse_sim_args(int argc, const char* const* argv, bool& help_shown) {
   io::CommandLine cl("flocktrack sim",
@@ -81,15 +91,7 @@ SimSetup parse_sim_args(int argc, const char* const* argv, bool& help_shown) {
     s.initial = random_initial_state(s.scenario.agents, s.scenario.dimensions, s.scenario.seed, s.scenario.box_lo,
                                      s.scenario.box_hi);
   }
-  if (auto j = cl.get_optional("join")) {
-    if (s.law == Law::Consensus) throw io::UsageError("--join does not work with law consensus (not modelled)");
-    const Fault f = parse_fault("join", *j, false, 10000, " (at most 10000 joiners)", s.scenario.steps * s.scenario.dt);
-    if (f.at_s <= 0.0) throw io::UsageError("--join " + *j + ": T must be > 0 (at 0, use --agents)");
-    s.join_count = f.count;
-    s.join_step = world::first_step_at(f.at_s, s.scenario.dt);
-    if (s.join_step >= s.scenario.steps)
-      throw io::UsageError("--join " + *j + ": T falls after the run's last step");
-  }
+  if (auto j = cl.get_optional("join")) read_join(*j, s);
   s.out = cl.get_optional("out").value_or("out/sim-" + s.scenario.name + "-" + std::string(law_name(s.law)));
   return s;
 }
