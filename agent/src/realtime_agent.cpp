@@ -124,7 +124,7 @@ class RealtimeSession {
       const auto now = Clock::now();
       if (new_body_) {
         new_body_ = false;
-        if (control_due_) ++controls_skipped_;  // a body came before we acted on the last one
+        if (control_due_) ++controls_skipped_;  // a body came before we acted on the last: one control answers both
         publish_state(now);
       }
       if (control_due_ && now >= *control_due_) {
@@ -166,7 +166,11 @@ class RealtimeSession {
       state.degree = share_.degree;
     }
     exchange_->publish(state);
-    control_due_ = now + half_period_;
+    // A control already due keeps its time and answers this newer body: were
+    // each body to push it back, an agent that wakes less often than bodies
+    // come (a starved CPU, a world catching up) would never send one, and the
+    // world would drop it (seen under --delay on a loaded machine).
+    if (!control_due_) control_due_ = now + half_period_;
   }
 
   void send_control(Clock::time_point now) {

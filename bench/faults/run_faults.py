@@ -13,9 +13,14 @@ run; two figures (error and minimum distance against loss, and against
 delay; one line per law, one column per vendor, the lock-step value as a
 dotted line). Needs root (network namespaces, iptables).
 
+The CSV holds every agent count: a sweep replaces the rows of the points it
+measures (same vendor, law, n, mode, loss, delay) and keeps the others, so
+n = 30 and n = 120 live side by side; the figures have a pair of rows
+(error, minimum distance) per n.
+
   bench/faults/run_faults.py [--build build] [--dds fastdds,cyclonedds] [--laws nocom,single,multi]
       [--agents 30] [--steps 1000] [--time-scale 0.1] [--loss 0,0.01,0.05,0.1,0.3] [--delay 5,20,50]
-      [--csv docs/results/faults.csv] [--figures docs/figures]
+      [--domain 70] [--csv docs/results/faults.csv] [--figures docs/figures]
   bench/faults/run_faults.py --plot-only [--csv ...] [--figures ...]
 """
 import argparse
@@ -48,7 +53,7 @@ def row(dds, law, args, mode, loss, delay, s, wall):
 
 
 def lockstep(args, dds, law):
-    out = os.path.join(args.runs, f"{dds}-{law}-lockstep")
+    out = os.path.join(args.runs, f"{dds}-{law}-n{args.agents}-lockstep")
     t = time.monotonic()
     subprocess.run([os.path.join(args.build, "bin", "flocktrack"), "sim", "--scenario", args.scenario, "--law", law,
                     "--agents", str(args.agents), "--steps", str(args.steps), "--out", out], check=True,
@@ -57,10 +62,10 @@ def lockstep(args, dds, law):
 
 
 def realtime(args, dds, law, loss, delay):
-    out = os.path.join(args.runs, f"{dds}-{law}-loss{loss}-delay{delay}")
+    out = os.path.join(args.runs, f"{dds}-{law}-n{args.agents}-loss{loss}-delay{delay}")
     cmd = [os.path.join(args.build, "bin", "flocktrack"), "run", "--scenario", args.scenario, "--law", law,
            "--agents", str(args.agents), "--steps", str(args.steps), "--dds", dds, "--out", out, "--mode", "realtime",
-           "--time-scale", str(args.time_scale), "--control-hz", str(args.control_hz)]
+           "--time-scale", str(args.time_scale), "--control-hz", str(args.control_hz), "--domain", str(args.domain)]
     if loss > 0:
         cmd += ["--loss", str(loss)]
     if delay > 0:
@@ -72,6 +77,25 @@ def realtime(args, dds, law, loss, delay):
         print(f"faults: {dds} {law} loss {loss} delay {delay}: exit {p.returncode}: {p.stdout[-400:]}", file=sys.stderr)
         return row(dds, law, args, "realtime", loss, delay, {"completed": False}, wall)
     return row(dds, law, args, "realtime", loss, delay, summary(out), wall)
+
+
+def point(r):
+    """What a row measured: a rerun of the same point replaces it."""
+    return (r["dds"], r["law"], int(r["agents"]), r["mode"], number(r["loss"]), number(r["delay_ms"]))
+
+
+def merged(old, new):
+    """old's rows with those new measures again replaced in place, then new's other rows."""
+    fresh = {point(r): r for r in new}
+    out = [fresh.pop(point(r), r) for r in old]
+    return out + [r for r in new if point(r) in fresh]
+
+
+def read_rows(path):
+    if not os.path.exists(path):
+        return []
+    with open(path) as f:
+        return list(csv.DictReader(f))
 
 
 def number(v):
@@ -89,30 +113,35 @@ def plot(rows, figures):
     vendors = sorted({r["dds"] for r in rows})
     laws = [l for l in ("nocom", "single", "multi", "consensus") if any(r["law"] == l for r in rows)]
     colours = {"nocom": "tab:blue", "single": "tab:orange", "multi": "tab:green", "consensus": "tab:red"}
-    n = rows[0]["agents"]
+    counts = sorted({int(r["agents"]) for r in rows})
     for sweep, key, label, scale in (("loss", "loss", "UDP loss [%]", 100.0), ("delay", "delay_ms", "delay [ms, simulated]", 1.0)):
-        fig, axes = plt.subplots(2, len(vendors), figsize=(5.5 * len(vendors), 7), squeeze=False)
-        for c, dds in enumerate(vendors):
-            for law in laws:
-                ref = [r for r in rows if r["dds"] == dds and r["law"] == law and r["mode"] == "lockstep"]
-                # the sweep's points: the other fault at 0 (the 0/0 point belongs to both sweeps)
-                other = "delay_ms" if key == "loss" else "loss"
-                pts = sorted((number(r[key]), r) for r in rows if r["dds"] == dds and r["law"] == law and
-                             r["mode"] == "realtime" and number(r[other]) == 0)
-                for ax, metric in ((axes[0][c], "err_mean_last30"), (axes[1][c], "min_pair_dist_after_1s")):
-                    ax.plot([x * scale for x, _ in pts], [number(r[metric]) for _, r in pts], "o-",
-                            color=colours[law], label=f"{law} real-time")
-                    if ref:
-                        ax.axhline(number(ref[0][metric]), color=colours[law], ls=":", lw=1,
-                                   label=f"{law} lock-step")
-            axes[0][c].set_title(f"{dds}, n = {n}")
-            axes[0][c].set_ylabel("tracking error, mean of last 30 % [m]")
-            axes[1][c].set_ylabel("min pair distance after 1 s [m]")
-            axes[1][c].set_xlabel(label)
-            if key == "loss":
-                for ax in axes[:, c]:
-                    ax.set_xscale("symlog", linthresh=1.0)
-                    ax.set_xlim(left=0)
+        fig, axes = plt.subplots(2 * len(counts), len(vendors), figsize=(5.5 * len(vendors), 3.5 * 2 * len(counts)),
+                                 squeeze=False)
+        for k, n in enumerate(counts):
+            err_ax, dist_ax = axes[2 * k], axes[2 * k + 1]
+            for c, dds in enumerate(vendors):
+                mine = [r for r in rows if r["dds"] == dds and int(r["agents"]) == n]
+                for law in laws:
+                    ref = [r for r in mine if r["law"] == law and r["mode"] == "lockstep"]
+                    # the sweep's points: the other fault at 0 (the 0/0 point belongs to both sweeps)
+                    other = "delay_ms" if key == "loss" else "loss"
+                    pts = sorted(((number(r[key]), r) for r in mine if r["law"] == law and
+                                  r["mode"] == "realtime" and number(r[other]) == 0), key=lambda p: p[0])
+                    for ax, metric in ((err_ax[c], "err_mean_last30"), (dist_ax[c], "min_pair_dist_after_1s")):
+                        ax.plot([x * scale for x, _ in pts], [number(r[metric]) for _, r in pts], "o-",
+                                color=colours[law], label=f"{law} real-time")
+                        if ref:
+                            ax.axhline(number(ref[0][metric]), color=colours[law], ls=":", lw=1,
+                                       label=f"{law} lock-step")
+                scales = sorted({r["time_scale"] for r in mine if r["mode"] == "realtime"})
+                err_ax[c].set_title(f"{dds}, n = {n}, time scale {'/'.join(scales)}")
+                err_ax[c].set_ylabel("tracking error, mean of last 30 % [m]")
+                dist_ax[c].set_ylabel("min pair distance after 1 s [m]")
+                dist_ax[c].set_xlabel(label)
+                if key == "loss":
+                    for ax in (err_ax[c], dist_ax[c]):
+                        ax.set_xscale("symlog", linthresh=1.0)
+                        ax.set_xlim(left=0)
         axes[0][0].legend(fontsize=7)
         fig.suptitle(f"Real-time mode under {sweep} (dotted: lock-step, no fault)")
         fig.tight_layout()
@@ -131,6 +160,8 @@ def main():
     ap.add_argument("--steps", type=int, default=1000)
     ap.add_argument("--time-scale", type=float, default=0.1)
     ap.add_argument("--control-hz", type=float, default=50)
+    ap.add_argument("--domain", type=int, default=70,
+                    help="DDS domain of every `flocktrack run` (default 70: clear of other people's runs)")
     ap.add_argument("--loss", default="0,0.01,0.05,0.1,0.3")
     ap.add_argument("--delay", default="5,20,50")
     ap.add_argument("--runs", default=os.path.join(ROOT, "out", "bench-faults"))
@@ -140,6 +171,7 @@ def main():
     args = ap.parse_args()
     if not args.plot_only:
         os.makedirs(args.runs, exist_ok=True)
+        kept = read_rows(args.csv)
         rows = []
         losses = [float(x) for x in args.loss.split(",")]
         delays = [float(x) for x in args.delay.split(",") if float(x) > 0]
@@ -157,16 +189,16 @@ def main():
                 with open(args.csv, "w", newline="") as f:
                     w = csv.DictWriter(f, FIELDS)
                     w.writeheader()
-                    w.writerows(rows)
-    with open(args.csv) as f:
-        rows = list(csv.DictReader(f))
+                    w.writerows(merged(kept, rows))
+    rows = read_rows(args.csv)
     plot(rows, args.figures)
     # real time at no fault against lock-step
     for r in rows:
         if r["mode"] == "realtime" and number(r["loss"]) == 0 and number(r["delay_ms"]) == 0:
-            ref = next(x for x in rows if x["mode"] == "lockstep" and x["dds"] == r["dds"] and x["law"] == r["law"])
+            ref = next(x for x in rows if x["mode"] == "lockstep" and x["dds"] == r["dds"] and x["law"] == r["law"]
+                       and x["agents"] == r["agents"])
             a, b = number(r["err_mean_last30"]), number(ref["err_mean_last30"])
-            print(f"faults: {r['dds']} {r['law']}: no fault, real-time err {a:.2f} m vs lock-step {b:.2f} m "
+            print(f"faults: n = {r['agents']} {r['dds']} {r['law']}: no fault, real-time err {a:.2f} m vs lock-step {b:.2f} m "
                   f"({100 * (a - b) / b:+.1f} %)")
 
 
