@@ -20,13 +20,14 @@ n = 30 and n = 120 live side by side; the figures have a pair of rows
 
   bench/faults/run_faults.py [--build build] [--dds fastdds,cyclonedds] [--laws nocom,single,multi]
       [--agents 30] [--steps 1000] [--time-scale 0.1] [--loss 0,0.01,0.05,0.1,0.3] [--delay 5,20,50]
-      [--domain 70] [--csv docs/results/faults.csv] [--figures docs/figures]
+      [--domain 70] [--join-timeout 300] [--csv docs/results/faults.csv] [--figures docs/figures]
   bench/faults/run_faults.py --plot-only [--csv ...] [--figures ...]
 """
 import argparse
 import csv
 import json
 import os
+import signal
 import subprocess
 import sys
 import time
@@ -34,7 +35,7 @@ import time
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 FIELDS = ["dds", "law", "agents", "steps", "mode", "time_scale", "loss", "delay_ms", "completed", "err_mean_last30",
           "min_pair_dist_after_1s", "neighbour_recall_mean", "state_age_ms_p95", "control_age_ms_p95",
-          "controls_missed", "world_lag_ms_p95", "agents_final", "wall_s"]
+          "controls_missed", "world_lag_ms_p95", "agents_final", "wall_s", "load1"]
 
 
 def summary(out):
@@ -45,7 +46,7 @@ def summary(out):
 def row(dds, law, args, mode, loss, delay, s, wall):
     r = {"dds": dds, "law": law, "agents": args.agents, "steps": args.steps, "mode": mode,
          "time_scale": args.time_scale if mode == "realtime" else "", "loss": loss, "delay_ms": delay,
-         "wall_s": f"{wall:.1f}"}
+         "wall_s": f"{wall:.1f}", "load1": f"{os.getloadavg()[0]:.0f}"}  # the machine's load at the run's end
     for k in FIELDS:
         if k not in r:
             r[k] = s.get(k, "")
@@ -65,16 +66,24 @@ def realtime(args, dds, law, loss, delay):
     out = os.path.join(args.runs, f"{dds}-{law}-n{args.agents}-loss{loss}-delay{delay}")
     cmd = [os.path.join(args.build, "bin", "flocktrack"), "run", "--scenario", args.scenario, "--law", law,
            "--agents", str(args.agents), "--steps", str(args.steps), "--dds", dds, "--out", out, "--mode", "realtime",
-           "--time-scale", str(args.time_scale), "--control-hz", str(args.control_hz), "--domain", str(args.domain)]
+           "--time-scale", str(args.time_scale), "--control-hz", str(args.control_hz), "--domain", str(args.domain),
+           "--join-timeout", str(args.join_timeout)]
     if loss > 0:
         cmd += ["--loss", str(loss)]
     if delay > 0:
         cmd += ["--delay", str(delay)]
     t = time.monotonic()
-    p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, timeout=900)
+    p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    try:
+        text, _ = p.communicate(timeout=900)
+    except (KeyboardInterrupt, subprocess.TimeoutExpired):
+        # the launcher's own Ctrl-C path stops its world and agents (a SIGKILL would orphan them)
+        p.send_signal(signal.SIGINT)
+        p.communicate(timeout=120)
+        raise
     wall = time.monotonic() - t
     if p.returncode != 0 or not os.path.exists(os.path.join(out, "summary.json")):
-        print(f"faults: {dds} {law} loss {loss} delay {delay}: exit {p.returncode}: {p.stdout[-400:]}", file=sys.stderr)
+        print(f"faults: {dds} {law} loss {loss} delay {delay}: exit {p.returncode}: {text[-400:]}", file=sys.stderr)
         return row(dds, law, args, "realtime", loss, delay, {"completed": False}, wall)
     return row(dds, law, args, "realtime", loss, delay, summary(out), wall)
 
@@ -162,6 +171,9 @@ def main():
     ap.add_argument("--control-hz", type=float, default=50)
     ap.add_argument("--domain", type=int, default=70,
                     help="DDS domain of every `flocktrack run` (default 70: clear of other people's runs)")
+    ap.add_argument("--join-timeout", type=float, default=300,
+                    help="seconds the world waits for all agents (outside the measured steps; n = 120 on a loaded "
+                         "machine took over 120)")
     ap.add_argument("--loss", default="0,0.01,0.05,0.1,0.3")
     ap.add_argument("--delay", default="5,20,50")
     ap.add_argument("--runs", default=os.path.join(ROOT, "out", "bench-faults"))
@@ -170,10 +182,13 @@ def main():
     ap.add_argument("--plot-only", action="store_true")
     args = ap.parse_args()
     if not args.plot_only:
+        # SIGTERM (or SIGINT, ignored in a background job) stops the sweep cleanly: the CSV has every point so far
+        signal.signal(signal.SIGTERM, signal.default_int_handler)
+        signal.signal(signal.SIGINT, signal.default_int_handler)
         os.makedirs(args.runs, exist_ok=True)
         kept = read_rows(args.csv)
         rows = []
-        losses = [float(x) for x in args.loss.split(",")]
+        losses = [float(x) for x in args.loss.split(",") if x]
         delays = [float(x) for x in args.delay.split(",") if float(x) > 0]
         points = [(p, 0) for p in losses] + [(0, d) for d in delays]
         for dds in args.dds.split(","):
@@ -184,12 +199,14 @@ def main():
                     rows.append(r)
                     print(f"faults: {dds} {law} loss {loss} delay {delay}: err {r['err_mean_last30']}, "
                           f"min dist {r['min_pair_dist_after_1s']}, recall {r['neighbour_recall_mean']}, "
-                          f"missed {r['controls_missed']} ({r['wall_s']} s)", flush=True)
-                # written as it goes: a long sweep cut short keeps what it measured
-                with open(args.csv, "w", newline="") as f:
-                    w = csv.DictWriter(f, FIELDS)
-                    w.writeheader()
-                    w.writerows(merged(kept, rows))
+                          f"missed {r['controls_missed']}, world lag p95 {r['world_lag_ms_p95']} ms, "
+                          f"agents final {r['agents_final']} ({r['wall_s']} s, load {r['load1']})",
+                          flush=True)
+                    # written as it goes: a long sweep cut short keeps what it measured
+                    with open(args.csv, "w", newline="") as f:
+                        w = csv.DictWriter(f, FIELDS)
+                        w.writeheader()
+                        w.writerows(merged(kept, rows))
     rows = read_rows(args.csv)
     plot(rows, args.figures)
     # real time at no fault against lock-step
