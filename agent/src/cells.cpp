@@ -38,8 +38,9 @@ CellScheme parse_cell_scheme(const std::string& text) {
   s.margin = v[1];
   s.slack = v[2];
   if (v.size() == 4) {
-    if (v[3] < 1 || v[3] != std::floor(v[3]) || v[3] > 1e6)
-      throw std::invalid_argument("--cells: region must be a whole number of cells >= 1, got " + std::to_string(v[3]));
+    if (v[3] < 0 || v[3] != std::floor(v[3]) || v[3] > 1e6)
+      throw std::invalid_argument("--cells: region must be a whole number of cells >= 0 (0: one topic), got " +
+                                  std::to_string(v[3]));
     s.region_cells = static_cast<int>(v[3]);
   }
   return s;
@@ -67,6 +68,7 @@ std::string cell_name(const CellIndex& c, const CellScheme& scheme) {
 }
 
 std::string region_name(const CellIndex& c, const CellScheme& scheme) {
+  if (scheme.region_cells == 0) return "rall";
   std::string s = "r";
   for (int d = 0; d < std::max(scheme.dimensions, 2); ++d) {
     if (d > 0) s += '_';

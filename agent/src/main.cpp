@@ -42,7 +42,7 @@ void declare_options(io::CommandLine& cl) {
               io::seconds_text(defaults.world_timeout))
       .option("cells", "SIDE,MARGIN,SLACK[,REGION]",
               "range-limited discovery: cell side, subscription margin beyond r, re-subscription slack (m), cells "
-              "per region topic",
+              "per region topic (0: one topic for all cells)",
               agent::cell_scheme_text(defaults.cells))
       .option("mode", "MODE", "lockstep, or realtime: no barrier, act on each body the world sends", "lockstep")
       .option("control-hz", "H", "realtime: the world's body rate (simulated Hz), for the control's timing", "50")

@@ -44,6 +44,8 @@ def cells_within(q, radius, side):
 
 
 def region_of(cell, region):
+    if region == 0:  # one topic for every cell (--cells SIDE,MARGIN,SLACK,0)
+        return (0, 0)
     return (cell[0] // region, cell[1] // region)
 
 

@@ -44,6 +44,17 @@ TEST(Cells, ThreeDimensionsNameAllAxes) {
   EXPECT_EQ(fa::region_name(c, s), "r0_m1_1");
 }
 
+TEST(Cells, RegionZeroPutsEveryCellOnOneTopic) {
+  const auto s = fa::parse_cell_scheme("3,0,1,0");
+  EXPECT_EQ(s.region_cells, 0);
+  EXPECT_EQ(fa::cell_scheme_text(s), "3,0,1,0");
+  for (long long x : {-4000LL, -7LL, -1LL, 0LL, 13LL, 9000LL})
+    EXPECT_EQ(fa::region_name(fa::CellIndex{x, -x, 0}, s), "rall");
+  const auto interest = fa::interest_of(fa::cells_within(Vec(0.5, -0.5, 0), 10.0, s), s);
+  ASSERT_EQ(interest.size(), 1u);  // the ball straddles the origin, where regions of any size would split it
+  EXPECT_GT(interest.at("rall").size(), 20u);
+}
+
 TEST(Cells, RegionNamesAreValidSubtopics) {
   const auto s = scheme(3.0, 6);
   for (long long x : {-40LL, -7LL, -1LL, 0LL, 13LL})
@@ -192,7 +203,7 @@ TEST(CellScheme, RejectsBadValuesNamingThem) {
   EXPECT_NE(message("0,0,1").find("side must be > 0, got 0"), std::string::npos);
   EXPECT_NE(message("3,-1,1").find("margin must be >= 0"), std::string::npos);
   EXPECT_NE(message("3,0,-2").find("slack must be >= 0"), std::string::npos);
-  EXPECT_NE(message("3,0,1,0").find("region must be a whole number"), std::string::npos);
+  EXPECT_NE(message("3,0,1,-1").find("region must be a whole number"), std::string::npos);
   EXPECT_NE(message("3,0,1,1.5").find("region must be a whole number"), std::string::npos);
   EXPECT_NE(message("3,x,1").find("'x' is not a number"), std::string::npos);
   EXPECT_NE(message("3,0").find("expects SIDE,MARGIN,SLACK"), std::string::npos);

@@ -48,6 +48,13 @@ if("fastdds" IN_LIST FLOCKTRACK_BACKENDS AND "cyclonedds" IN_LIST FLOCKTRACK_BAC
   flocktrack_process_test(process.lockstep_equal.mixed_consensus lockstep_equal.sh process 1500
     consensus 37 16 300 fastdds fastdds,cyclonedds)
 endif()
+if("cyclonedds" IN_LIST FLOCKTRACK_BACKENDS)
+  # Every cell on one topic (--cells ...,0): Cyclone has no discovery
+  # server, so region topics only multiply its endpoints; one topic is still
+  # range-limited by the cell partitions.
+  flocktrack_process_test(process.lockstep_equal.cyclonedds.one_topic lockstep_equal.sh process 1500
+    multi 61 16 200 cyclonedds cyclonedds 3,0,1,0)
+endif()
 flocktrack_process_test(process.agent_killed agent_killed.sh process 900 62)
 flocktrack_process_test(process.rogue_participant rogue_participant.sh process 900 63)
 # The paper's full sine run (4250 steps) with its 120 agent processes,

@@ -1,13 +1,15 @@
 #!/usr/bin/env bash
 # A lock-step distributed run gives exactly the trajectories of `flocktrack sim`.
-# usage: lockstep_equal.sh LAW DOMAIN [AGENTS] [STEPS] [DDS] [AGENT_DDS]
+# usage: lockstep_equal.sh LAW DOMAIN [AGENTS] [STEPS] [DDS] [AGENT_DDS] [CELLS]
 source "$(dirname "$0")/lib.sh"
-LAW=$1 DOMAIN=$2 AGENTS=${3:-30} STEPS=${4:-300} DDS=${5:-fastdds} AGENT_DDS=${6:-$DDS}
+LAW=$1 DOMAIN=$2 AGENTS=${3:-30} STEPS=${4:-300} DDS=${5:-fastdds} AGENT_DDS=${6:-$DDS} CELLS=${7:-}
+cells=()
+[ -n "$CELLS" ] && cells=(--cells "$CELLS")
 fresh_work
 timeout 300 "$BIN/flocktrack" sim --scenario "$SRC/scenarios/sine.pbtxt" --law "$LAW" --agents "$AGENTS" \
   --steps "$STEPS" --out "$WORK/sim" >/dev/null
 timeout 1500 "$BIN/flocktrack" run --scenario "$SRC/scenarios/sine.pbtxt" --law "$LAW" --agents "$AGENTS" \
-  --steps "$STEPS" --domain "$DOMAIN" --dds "$DDS" --agent-dds "$AGENT_DDS" --out "$WORK/run" \
+  --steps "$STEPS" --domain "$DOMAIN" --dds "$DDS" --agent-dds "$AGENT_DDS" "${cells[@]}" --out "$WORK/run" \
   || fail "flocktrack run failed; world log: $(tail -5 "$WORK/run/logs/world.log")"
 [ "$(json "$WORK/run/summary.json" "d['completed']")" = True ] || fail "run not completed"
 misses=$(json "$WORK/run/summary.json" "d['neighbour_misses']")
@@ -17,5 +19,5 @@ cmp "$WORK/sim/metrics.csv" "$WORK/run/metrics.csv" || fail "metrics.csv differs
 # Every process's memory was sampled: 0 < private <= PSS <= RSS (KiB).
 awk -F, 'NR > 1 && !($8 > 0 && $8 <= $7 && $7 <= $6) { bad = bad " " $1 } END { if (bad) { print bad; exit 1 } }' \
   "$WORK/run/logs/processes.csv" > "$WORK/memory_bad.txt" || fail "processes.csv memory columns off for:$(cat "$WORK/memory_bad.txt")"
-echo "PASS: $LAW, $AGENTS agents x $STEPS steps ($DDS world, $AGENT_DDS agents): bit-identical to flocktrack sim," \
+echo "PASS: $LAW, $AGENTS agents x $STEPS steps ($DDS world, $AGENT_DDS agents${CELLS:+, cells $CELLS}): bit-identical to flocktrack sim," \
   "steps/s $(json "$WORK/run/summary.json" "round(d['steps_per_s'],1)")"

@@ -53,7 +53,8 @@ void declare_options(io::CommandLine& cl) {
       .option("snapshot-every", "K", "write every agent's state every K steps",
               std::to_string(world_defaults.snapshot_every))
       .option("cells", "SIDE,MARGIN,SLACK[,REGION]",
-              "agents' range-limited discovery cells (m, m, m, cells per region topic), passed to flocktrack-agent "
+              "agents' range-limited discovery cells (m, m, m, cells per region topic, 0: one topic), passed to "
+              "flocktrack-agent "
               "(default: " +
                   agent::cell_scheme_text(agent::AgentOptions{}.cells) + ")")
       .option("mode", "MODE",

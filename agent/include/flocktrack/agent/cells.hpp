@@ -27,13 +27,13 @@ struct CellScheme {
   double margin = 0.0;   // subscribe this far beyond r; 0 suffices in lock-step, as a
                          // reader matched late still gets the step's state (transient-local)
   double slack = 1.0;    // when re-subscribing, cover this much more, so small moves need no change
-  int region_cells = 6;  // cells per region side (one DDS topic per region): 18 m
+  int region_cells = 6;  // cells per region side (one DDS topic per region): 18 m; 0: one topic for all
   int dimensions = 2;
 };
 
 // "SIDE,MARGIN,SLACK[,REGION]" (metres, metres, metres, cells), e.g. "4.5,0.5,1"
 // or "3,0.5,1,8"; throws std::invalid_argument naming the bad value (side must
-// be > 0, margin and slack >= 0, region >= 1).
+// be > 0, margin and slack >= 0, region a whole number >= 0).
 CellScheme parse_cell_scheme(const std::string& text);
 // The scheme as parse_cell_scheme() reads it, e.g. "3,0,1,6".
 std::string cell_scheme_text(const CellScheme& scheme);
@@ -43,7 +43,8 @@ using CellIndex = std::array<long long, 3>;  // unused axes are 0
 CellIndex cell_index(const Vec& q, const CellScheme& scheme);
 // Partition name: "c<x>_<y>" or "c<x>_<y>_<z>".
 std::string cell_name(const CellIndex& cell, const CellScheme& scheme);
-// Subtopic name of the cell's region: "r<x>_<y>[_<z>]", minus signs as 'm'.
+// Subtopic name of the cell's region: "r<x>_<y>[_<z>]", minus signs as 'm';
+// "rall" when the scheme has one region (region_cells 0).
 std::string region_name(const CellIndex& cell, const CellScheme& scheme);
 
 // Every cell that the ball of `radius` around q touches, sorted.
