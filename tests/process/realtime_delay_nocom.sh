@@ -9,8 +9,8 @@
 # HOGS busy loops at nice 0 (default 2 per core) take the CPU for the rest of
 # the run. Passes if no agent was dropped (--agent-timeout AGENT_TIMEOUT s)
 # and bodies did outpace the agents (controls_skipped > 0 in the .stats).
-# Fast DDS: before the fix 2-9 of 10 agents were dropped in each of 5 runs, after it
-# none in 5. Cyclone DDS passes here either way (its threads wake in another order).
+# Fast DDS, 10 agents: before the fix 2-9 were dropped in each of 6 runs; after it none
+# in 4 (--agent-timeout 5; once 1 with 3 s). Cyclone DDS passes here either way.
 # usage: realtime_delay_nocom.sh DOMAIN DDS [AGENTS] [STEPS] [MS] [HOGS] [AGENT_TIMEOUT]
 source "$(dirname "$0")/faults_lib.sh"
 DOMAIN=$1 DDS=$2 AGENTS=${3:-10} STEPS=${4:-1000} MS=${5:-5} HOGS=${6:-$((2 * $(nproc)))} AGENT_TIMEOUT=${7:-5}
