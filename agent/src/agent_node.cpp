@@ -334,21 +334,15 @@ class Session {
 
   void take_assignments() {
     if (!assignment_reader_) return;
-    assignments_.clear();
-    assignment_senders_.clear();
-    assignment_reader_->take(assignments_, &assignment_senders_);
-    for (std::size_t i = 0; i < assignments_.size(); ++i)
-      if (assignments_[i].token == token_ && assignment_senders_[i] == world_) id_ = assignments_[i].id;
+    take_from(*assignment_reader_, world_, assignments_, senders_);
+    for (const transport::Assignment& a : assignments_)
+      if (a.token == token_) id_ = a.id;
   }
 
   Wait take_bodies() {
     if (!body_reader_) return Wait::Ready;
-    bodies_.clear();
-    body_senders_.clear();
-    body_reader_->take(bodies_, &body_senders_);
-    for (std::size_t i = 0; i < bodies_.size(); ++i) {
-      const Body& b = bodies_[i];
-      if (body_senders_[i] != world_) continue;  // only the world moves us
+    take_from(*body_reader_, world_, bodies_, senders_);  // only the world moves us
+    for (const Body& b : bodies_) {
       // Repeats of older steps; the first body may be of any step (a late joiner's).
       if (b.id != id_ || (any_body_ && b.step != k_)) continue;
       // A body the world cannot have sent: a huge expected_neighbours would wait forever.
@@ -528,7 +522,7 @@ class Session {
 
   std::vector<RunStatus> statuses_;
   std::vector<transport::Assignment> assignments_;
-  std::vector<ParticipantKey> assignment_senders_, status_senders_, body_senders_;
+  std::vector<ParticipantKey> status_senders_, senders_;
   bool warned_forged_status_ = false;
   std::vector<RefusedState> refused_;
   std::set<ParticipantKey> refused_senders_;

@@ -253,35 +253,24 @@ class RealtimeSession {
   // ---- receiving -----------------------------------------------------------------------
 
   Wait take_all() {
-    statuses_.clear();
-    status_senders_.clear();
-    status_reader_->take(statuses_, &status_senders_);
-    for (std::size_t i = 0; i < statuses_.size(); ++i) {
-      const RunStatus& s = statuses_[i];
-      // The run's id is public (ft_config): the world is told by its participant.
-      if (config_.run_id == 0 || s.run_id != config_.run_id || status_senders_[i] != world_) continue;
+    take_from(*status_reader_, world_, statuses_, senders_);
+    for (const RunStatus& s : statuses_) {
+      if (config_.run_id == 0 || s.run_id != config_.run_id) continue;
       world_seen_ = Clock::now();
       if (s.phase != RunPhase::Running) ended_ = true;
     }
     if (ended_ || stop_.load()) return Wait::Ended;
 
-    assignments_.clear();
-    assignment_senders_.clear();
-    assignment_reader_->take(assignments_, &assignment_senders_);
-    for (std::size_t i = 0; i < assignments_.size(); ++i) {
-      const transport::Assignment& a = assignments_[i];
-      if (a.token != token_ || assignment_senders_[i] != world_) continue;
+    take_from(*assignment_reader_, world_, assignments_, senders_);
+    for (const transport::Assignment& a : assignments_) {
+      if (a.token != token_) continue;
       if (id_ >= 0 && a.id != id_)
         return fail("the world dropped this agent at its step " + std::to_string(body_.step) + "; exiting");
       id_ = a.id;
     }
     if (body_reader_) {
-      bodies_.clear();
-      body_senders_.clear();
-      body_reader_->take(bodies_, &body_senders_);
-      for (std::size_t i = 0; i < bodies_.size(); ++i) {
-        const Body& b = bodies_[i];
-        if (body_senders_[i] != world_) continue;  // only the world moves us
+      take_from(*body_reader_, world_, bodies_, senders_);  // only the world moves us
+      for (const Body& b : bodies_) {
         if (b.id != id_ || (have_body_ && b.step <= body_.step)) continue;  // late or repeated
         if (!plausible(b.q) || !plausible(b.p)) return fail("the world sent an implausible body");
         world_seen_ = Clock::now();
@@ -379,7 +368,7 @@ class RealtimeSession {
 
   std::vector<RunStatus> statuses_;
   std::vector<transport::Assignment> assignments_;
-  std::vector<ParticipantKey> assignment_senders_, status_senders_, body_senders_;
+  std::vector<ParticipantKey> senders_;  // scratch of take_from
   std::vector<RefusedState> refused_;
   std::set<ParticipantKey> refused_senders_;
   std::vector<Body> bodies_;
