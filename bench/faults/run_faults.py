@@ -21,7 +21,7 @@ n = 30 and n = 120 live side by side; the figures have a pair of rows
   bench/faults/run_faults.py [--build build] [--dds fastdds,cyclonedds] [--laws nocom,single,multi]
       [--agents 30] [--steps 1000] [--time-scale 0.1] [--loss 0,0.01,0.05,0.1,0.3] [--delay 5,20,50]
       [--domain 70] [--join-timeout 300] [--csv docs/results/faults.csv] [--figures docs/figures]
-  bench/faults/run_faults.py --plot-only [--csv ...] [--figures ...]
+  bench/faults/run_faults.py --plot-only [--csv A.csv[,B.csv...]] [--figures ...]
 """
 import argparse
 import csv
@@ -186,10 +186,10 @@ def main():
         signal.signal(signal.SIGTERM, signal.default_int_handler)
         signal.signal(signal.SIGINT, signal.default_int_handler)
         os.makedirs(args.runs, exist_ok=True)
-        kept = read_rows(args.csv)
+        kept = read_rows(args.csv.split(",")[0])
         rows = []
         losses = [float(x) for x in args.loss.split(",") if x]
-        delays = [float(x) for x in args.delay.split(",") if float(x) > 0]
+        delays = [float(x) for x in args.delay.split(",") if x and float(x) > 0]
         points = [(p, 0) for p in losses] + [(0, d) for d in delays]
         for dds in args.dds.split(","):
             for law in args.laws.split(","):
@@ -203,11 +203,11 @@ def main():
                           f"agents final {r['agents_final']} ({r['wall_s']} s, load {r['load1']})",
                           flush=True)
                     # written as it goes: a long sweep cut short keeps what it measured
-                    with open(args.csv, "w", newline="") as f:
+                    with open(args.csv.split(",")[0], "w", newline="") as f:
                         w = csv.DictWriter(f, FIELDS)
                         w.writeheader()
                         w.writerows(merged(kept, rows))
-    rows = read_rows(args.csv)
+    rows = [r for path in args.csv.split(",") for r in read_rows(path)]  # --plot-only may name several
     plot(rows, args.figures)
     # real time at no fault against lock-step
     for r in rows:
