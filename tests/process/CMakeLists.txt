@@ -49,11 +49,12 @@ if("fastdds" IN_LIST FLOCKTRACK_BACKENDS AND "cyclonedds" IN_LIST FLOCKTRACK_BAC
     consensus 37 16 300 fastdds fastdds,cyclonedds)
 endif()
 if("cyclonedds" IN_LIST FLOCKTRACK_BACKENDS)
-  # Every cell on one topic (--cells ...,0): Cyclone has no discovery
-  # server, so region topics only multiply its endpoints; one topic is still
-  # range-limited by the cell partitions.
+  # Every cell on one topic (--cells ...,0), the launcher's default when
+  # every process is Cyclone: Cyclone has no discovery server, so region
+  # topics only multiply its endpoints; one topic is still range-limited by
+  # the cell partitions.
   flocktrack_process_test(process.lockstep_equal.cyclonedds.one_topic lockstep_equal.sh process 1500
-    multi 61 16 200 cyclonedds cyclonedds 3,0,1,0)
+    multi 61 16 200 cyclonedds cyclonedds =3,0,1,0)
 endif()
 flocktrack_process_test(process.agent_killed agent_killed.sh process 900 62)
 flocktrack_process_test(process.rogue_participant rogue_participant.sh process 900 63)

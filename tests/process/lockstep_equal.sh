@@ -1,16 +1,25 @@
 #!/usr/bin/env bash
 # A lock-step distributed run gives exactly the trajectories of `flocktrack sim`.
+# CELLS: passed as --cells; "=SCHEME": not passed, but the launcher must say
+# that the run uses SCHEME (its default for these vendors).
 # usage: lockstep_equal.sh LAW DOMAIN [AGENTS] [STEPS] [DDS] [AGENT_DDS] [CELLS]
 source "$(dirname "$0")/lib.sh"
 LAW=$1 DOMAIN=$2 AGENTS=${3:-30} STEPS=${4:-300} DDS=${5:-fastdds} AGENT_DDS=${6:-$DDS} CELLS=${7:-}
 cells=()
-[ -n "$CELLS" ] && cells=(--cells "$CELLS")
+case "$CELLS" in
+  "") ;;
+  =*) CELLS=${CELLS#=} ;;
+  *) cells=(--cells "$CELLS") ;;
+esac
 fresh_work
 timeout 300 "$BIN/flocktrack" sim --scenario "$SRC/scenarios/sine.pbtxt" --law "$LAW" --agents "$AGENTS" \
   --steps "$STEPS" --out "$WORK/sim" >/dev/null
 timeout 1500 "$BIN/flocktrack" run --scenario "$SRC/scenarios/sine.pbtxt" --law "$LAW" --agents "$AGENTS" \
   --steps "$STEPS" --domain "$DOMAIN" --dds "$DDS" --agent-dds "$AGENT_DDS" "${cells[@]}" --out "$WORK/run" \
-  || fail "flocktrack run failed; world log: $(tail -5 "$WORK/run/logs/world.log")"
+  2> "$WORK/launcher.txt" || fail "flocktrack run failed: $(tail -3 "$WORK/launcher.txt"); world log: $(tail -5 "$WORK/run/logs/world.log")"
+if [ -n "$CELLS" ]; then
+  head -1 "$WORK/launcher.txt" | grep -qF "(cells $CELLS)" || fail "the run did not use cells $CELLS: $(head -1 "$WORK/launcher.txt")"
+fi
 [ "$(json "$WORK/run/summary.json" "d['completed']")" = True ] || fail "run not completed"
 misses=$(json "$WORK/run/summary.json" "d['neighbour_misses']")
 [ "$misses" = 0 ] || fail "neighbour_misses = $misses"

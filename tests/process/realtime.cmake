@@ -34,3 +34,9 @@ foreach(b IN LISTS FLOCKTRACK_BACKENDS)
   # Lock-step with --delay 5,2 (wall ms): bit-identical to flocktrack sim, 0 misses.
   flocktrack_process_test(process.lockstep.delay.${b} realtime_delay.sh process 600 ${delayed_lockstep} ${b} lockstep 10 100 5 2)
 endforeach()
+if("fastdds" IN_LIST FLOCKTRACK_BACKENDS)
+  # Agents starved of CPU under --delay 5: none dropped (bench/faults' failed
+  # point: a control already due was pushed back by every newer body). Cyclone
+  # passed with the old agent too, so only Fast DDS.
+  flocktrack_process_test(process.realtime.delay_starved.fastdds realtime_delay_nocom.sh process 600 80 fastdds)
+endif()

@@ -54,9 +54,9 @@ void declare_options(io::CommandLine& cl) {
               std::to_string(world_defaults.snapshot_every))
       .option("cells", "SIDE,MARGIN,SLACK[,REGION]",
               "agents' range-limited discovery cells (m, m, m, cells per region topic, 0: one topic), passed to "
-              "flocktrack-agent "
-              "(default: " +
-                  agent::cell_scheme_text(agent::AgentOptions{}.cells) + ")")
+              "flocktrack-agent (default: " +
+                  agent::cell_scheme_text(agent::AgentOptions{}.cells) +
+                  "; with Cyclone DDS for the world and every agent, the same with one topic)")
       .option("mode", "MODE",
               "lockstep (bit-identical to flocktrack sim) or realtime (agents on their own clocks, "
               "the world on the scaled wall clock, zero-order hold of each control)",
@@ -241,12 +241,29 @@ void read_faults(const io::CommandLine& cl, RunPlan& plan) {
   if (auto d = cl.get_optional("delay")) plan.delay = parse_delay(*d);
 }
 
+bool only_cyclonedds(const RunPlan& plan) {
+  return plan.dds == "cyclonedds" &&
+         std::all_of(plan.agent_dds.begin(), plan.agent_dds.end(), [](const std::string& v) { return v == "cyclonedds"; });
+}
+
 // How the agents are started: --wave, --stagger-ms, and what each gets.
 void read_agent_launch(const io::CommandLine& cl, RunPlan& plan) {
   plan.join_timeout_s = static_cast<int>(cl.get_int("join-timeout", 1, 86400));
   plan.wave = static_cast<int>(cl.get_int("wave", 0, 10000));
   plan.agent_options = {"--join-timeout", cl.get("join-timeout")};
-  if (auto cells = cl.get_optional("cells")) plan.agent_options.insert(plan.agent_options.end(), {"--cells", *cells});
+  // Every agent gets the scheme spelled out, so that the launcher's first
+  // line can say which one the run used.
+  agent::CellScheme cells = agent::AgentOptions{}.cells;
+  if (only_cyclonedds(plan)) {
+    // Region topics exist for Fast DDS's discovery server, which forwards an
+    // endpoint only to the participants on its topic. Cyclone announces every
+    // endpoint to every participant, so on Cyclone they only multiply the
+    // endpoints one move recreates: one topic for all cells
+    // (docs/lockstep-ladder.md, row 18).
+    cells.region_cells = 0;
+  }
+  plan.cells = cl.get_optional("cells").value_or(agent::cell_scheme_text(cells));
+  plan.agent_options.insert(plan.agent_options.end(), {"--cells", plan.cells});
   if (plan.realtime())
     plan.agent_options.insert(plan.agent_options.end(),
                               {"--mode", "realtime", "--time-scale", cl.get("time-scale"), "--control-hz",

@@ -26,6 +26,7 @@ struct RunPlan {
   std::optional<transport::DomainLease> lease;  // held until every child has exited
   int stagger_ms = 10, wave = 20, join_timeout_s = 0;
   std::vector<std::string> world_args;     // flocktrack-world's whole argv
+  std::string cells;                       // the agents' discovery cells (--cells), as passed to each
   std::vector<std::string> agent_options;  // what every flocktrack-agent gets besides vendor, domain and stats
   std::optional<Fault> kill_fault, pause_fault, join_fault;
   double loss = 0.0;
