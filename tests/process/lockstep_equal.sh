@@ -18,7 +18,8 @@ timeout 1500 "$BIN/flocktrack" run --scenario "$SRC/scenarios/sine.pbtxt" --law 
   --steps "$STEPS" --domain "$DOMAIN" --dds "$DDS" --agent-dds "$AGENT_DDS" "${cells[@]}" --out "$WORK/run" \
   2> "$WORK/launcher.txt" || fail "flocktrack run failed: $(tail -3 "$WORK/launcher.txt"); world log: $(tail -5 "$WORK/run/logs/world.log")"
 if [ -n "$CELLS" ]; then
-  head -1 "$WORK/launcher.txt" | grep -qF "(cells $CELLS)" || fail "the run did not use cells $CELLS: $(head -1 "$WORK/launcher.txt")"
+  line=$(grep -m1 '^flocktrack run: [0-9]* agents, ' "$WORK/launcher.txt")
+  [[ "$line" == *", cells $CELLS,"* ]] || fail "the run did not use cells $CELLS: $line"
 fi
 [ "$(json "$WORK/run/summary.json" "d['completed']")" = True ] || fail "run not completed"
 misses=$(json "$WORK/run/summary.json" "d['neighbour_misses']")

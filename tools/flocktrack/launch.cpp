@@ -35,7 +35,7 @@ Launch::~Launch() {
 
 void Launch::start(const std::atomic<bool>& stop) {
   std::cerr << "flocktrack run: " << plan_.agents << " agents, " << plan_.law << ", " << plan_.dds << " on domain "
-            << plan_.domain << " (cells " << plan_.cells << "), logs in " << logs_.string() << "\n";
+            << plan_.domain << ", cells " << plan_.cells << ", logs in " << logs_.string() << "\n";
   children_.push_back({spawn(plan_.world_args, logs_ / "world.log", pipe_[1]), "world"});
   close(pipe_[1]);
   pipe_[1] = -1;
