@@ -36,10 +36,7 @@ using Supports = std::vector<std::unique_ptr<transport::RunSupport>>;
 // Whatever the vendors need besides participants (e.g. a discovery server),
 // started first, stopped last, its environment passed to every child.
 Supports start_supports(const RunPlan& plan, const fs::path& logs) {
-  std::vector<std::string> vendors = plan.agent_dds;
-  vendors.push_back(plan.dds);
-  std::sort(vendors.begin(), vendors.end());
-  vendors.erase(std::unique(vendors.begin(), vendors.end()), vendors.end());
+  const std::set<std::string> vendors = plan.vendors();
   Supports supports;
   for (const auto& v : vendors) {
     transport::RunSupportRequest request{plan.domain, plan.agents + 1, logs.string(), vendors.size() > 1};

@@ -132,9 +132,7 @@ void read_vendors(const io::CommandLine& cl, RunPlan& plan) {
   }
   if (auto cells = cl.get_optional("cells")) agent::parse_cell_scheme(*cells);  // fail here, not in 120 agents
   if (auto dir = cl.get_optional("secure")) {
-    std::set<std::string> vendors(plan.agent_dds.begin(), plan.agent_dds.end());
-    vendors.insert(plan.dds);
-    use_key_store(*dir, plan.agents, vendors.size());
+    use_key_store(*dir, plan.agents, plan.vendors().size());
   }
 }
 
@@ -241,11 +239,6 @@ void read_faults(const io::CommandLine& cl, RunPlan& plan) {
   if (auto d = cl.get_optional("delay")) plan.delay = parse_delay(*d);
 }
 
-bool only_cyclonedds(const RunPlan& plan) {
-  return plan.dds == "cyclonedds" &&
-         std::all_of(plan.agent_dds.begin(), plan.agent_dds.end(), [](const std::string& v) { return v == "cyclonedds"; });
-}
-
 // How the agents are started: --wave, --stagger-ms, and what each gets.
 void read_agent_launch(const io::CommandLine& cl, RunPlan& plan) {
   plan.join_timeout_s = static_cast<int>(cl.get_int("join-timeout", 1, 86400));
@@ -254,7 +247,7 @@ void read_agent_launch(const io::CommandLine& cl, RunPlan& plan) {
   // Every agent gets the scheme spelled out, so that the launcher's first
   // line can say which one the run used.
   agent::CellScheme cells = agent::AgentOptions{}.cells;
-  if (only_cyclonedds(plan)) {
+  if (plan.vendors() == std::set<std::string>{"cyclonedds"}) {
     // Region topics exist for Fast DDS's discovery server, which forwards an
     // endpoint only to the participants on its topic. Cyclone announces every
     // endpoint to every participant, so on Cyclone they only multiply the

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -33,6 +34,12 @@ struct RunPlan {
   std::optional<DelaySpec> delay;
   double time_scale = 1.0;  // 1 in lock-step
 
+  // Every vendor of the run's processes, the world's and the agents', once each.
+  std::set<std::string> vendors() const {
+    std::set<std::string> all(agent_dds.begin(), agent_dds.end());
+    all.insert(dds);
+    return all;
+  }
   bool realtime() const { return mode == "realtime"; }
   bool own_network() const { return loss > 0.0 || delay; }  // --loss or --delay
 };
