@@ -169,6 +169,9 @@ TEST(EdgeCases, LateJoinerIsWaitedForAndAnExtraOneIsRefused) {
 
   run.start_agent();  // the late joiner
   ASSERT_TRUE(InProcessRun::wait_until([&] { return run.agents_with_id() == kAgents; }, 30s));
+  // The extra agent comes only once the world is repairing step 0: under a
+  // sanitizer its join could otherwise be refused before any control was sent.
+  ASSERT_TRUE(InProcessRun::wait_until([&] { return run.bus().stats().samples_lost > 0; }, 30s));
   const int extra = run.start_agent();
   ASSERT_TRUE(InProcessRun::wait_until([&] { return log.count("refused a join request") == 1; }, 30s));
   hold = false;
