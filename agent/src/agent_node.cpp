@@ -151,9 +151,6 @@ class Session {
         Clock::time_point::max(), "the body of step " + std::to_string(k));
     if (w != Wait::Ready) return w;
     inbox_->set_step(k_);  // k, or a late joiner's first step
-    const auto now = Clock::now();
-    if (k > 0) step_time_.record(now - body_at_);
-    body_at_ = now;
     return Wait::Ready;
   }
 
@@ -167,6 +164,7 @@ class Session {
     exchange_->follow(self_.q - to_vec(body_.cell_origin));
     state_ = {id_, k_, body_.q, body_.p};
     if (law_ == Law::Consensus) share_consensus();
+    state_.repeat = false;
     exchange_->publish(state_);
     published_ = true;
     state_burst_ = {};  // the burst re-sent the last step's state; this one was just sent to every match
@@ -228,6 +226,7 @@ class Session {
     control_.load.tx_bytes = delta.total().bytes_sent;
     control_.load.discovery_events = static_cast<std::uint32_t>(delta.discovery_events + delta.partition_changes);
     control_.load.rejected_samples = rejected_;
+    control_.repaired = inputs_repaired();
     rx_states_ = 0;
     rejected_ = 0;
     control_writer_->write(control_);
@@ -263,6 +262,17 @@ class Session {
     estimated_at_ = self_;
     have_estimate_ = true;
     return estimate_;
+  }
+
+  // Whether this step's exchange waited for a timed repeat: our body, or a
+  // neighbour state we use, first came as one (the world then leaves the
+  // step out of its healthy step time).
+  bool inputs_repaired() const {
+    if (body_first_repeat_) return true;
+    const auto& held = inbox_->current();
+    if (everyone_) return std::any_of(held.begin(), held.end(), [](const auto& kv) { return kv.second.repeat; });
+    return std::any_of(neighbours_.begin(), neighbours_.end(),
+                       [&](const AgentState& nb) { return held.at(nb.id).repeat; });
   }
 
   void collect(std::vector<AgentState>& in_range, std::vector<AgentState>& all) const {
@@ -353,6 +363,7 @@ class Session {
         return fail("the world sent an implausible body (step " + std::to_string(b.step) + ")");
       world_seen_ = Clock::now();
       // A second Body(k) is a repeat, or a revision after a neighbour was dropped.
+      if (!have_body_) body_first_repeat_ = b.repeat;
       body_ = b;
       have_body_ = true;
       if (!any_body_ && b.step != k_) spdlog::info("agent {}: joins the running flock at step {}", id_, b.step);
@@ -399,8 +410,14 @@ class Session {
 
   // ---- repeats ------------------------------------------------------------------
 
+  // After as long as the world waits before its own first repeat (within
+  // our bounds): it measures the healthy step time where every step is seen
+  // whole, and leaves out the steps a repeat completed (backoff.hpp).
   void restart_repeats() {
-    repeat_ = Backoff(Backoff::first_repeat(step_time_.get(), options_.repeat_first, options_.repeat_cap), options_.repeat_cap);
+    const Backoff::Duration first =
+        std::clamp<Backoff::Duration>(Backoff::Duration(body_.first_repeat_us), options_.repeat_first,
+                                      std::max(options_.repeat_first, options_.repeat_cap));
+    repeat_ = Backoff(first, options_.repeat_cap);
     repeat_.restart(Clock::now());
   }
 
@@ -421,6 +438,7 @@ class Session {
     const bool repeat = repeat_.due(now);
     if (repeat) repeat_.sent(now);
     if (repeat || state_burst_.due(now)) {
+      state_.repeat = repeat;
       exchange_->publish(state_);
       if (state_burst_.due(now)) state_burst_.sent(now);
     }
@@ -428,6 +446,7 @@ class Session {
     // step k - 1's): the world takes its repeat as a sign that we are alive
     // and waiting, not gone, and so does not drop us with a silent neighbour.
     if (any_control_ && (repeat || control_burst_.due(now))) {
+      control_.repaired = control_.repaired || repeat;
       control_writer_->write(control_);
       if (control_burst_.due(now)) control_burst_.sent(now);
     }
@@ -514,8 +533,7 @@ class Session {
   bool ended_ = false;
   Clock::time_point world_seen_ = Clock::now();
   Clock::time_point last_awake_ = Clock::now();
-  Clock::time_point body_at_{};
-  HealthyStepTime step_time_;
+  bool body_first_repeat_ = false;  // this step's body first came as a timed re-send
   Backoff repeat_;
   LateMatchResend state_burst_, control_burst_;
   std::string failure_;

@@ -188,6 +188,44 @@ TEST(EdgeCases, LateJoinerIsWaitedForAndAnExtraOneIsRefused) {
   expect_complete_without_misses(dir / "run", kAgents);
 }
 
+// Under steady loss nearly every step needs a timed repeat and so lasts about
+// as long as the first repeat. Those steps are left out of the healthy step
+// time (Karn's rule): otherwise the first repeat, twice that time, climbed
+// step by step to the cap and every step waited for the cap (the 10 % loss
+// process tests took ~180 s for 200 steps). Checked by what the world
+// reports, not by a clock: the longest first-repeat interval stays far below
+// the cap, and the repaired steps are counted.
+TEST(EdgeCases, SteadyLossDoesNotStretchTheFirstRepeat) {
+  LogCapture log;
+  const fs::path dir = scratch_dir();
+  const RunModel s = sine(kAgents, 150);
+  write_sim_reference(s, Law::MultiCom, dir / "sim");
+
+  LossModel loss;
+  loss.drop_probability = 0.15;
+  loss.seed = 7;
+  world::WorldOptions w = world_options(dir / "run", Law::MultiCom);
+  w.repeat_first = 5ms;
+  w.repeat_cap = 400ms;
+  agent::AgentOptions a;
+  a.repeat_first = 5ms;
+  a.repeat_cap = 400ms;
+  InProcessRun run(s, w, a, loss);
+  run.start_world();
+  for (int i = 0; i < kAgents; ++i) run.start_agent();
+  run.wait();
+
+  expect_clean_end(run, kAgents);
+  const fs::path summary = dir / "run" / "summary.json";
+  const int repaired = std::stoi(summary_field(summary, "repaired_steps"));
+  const double first_max = std::stod(summary_field(summary, "first_repeat_ms_max"));
+  std::printf("repaired steps %d of %d, longest first repeat %.1f ms (cap 400)\n", repaired, s.steps, first_max);
+  EXPECT_GT(repaired, s.steps / 2) << "with 15 % loss most steps need a timed repeat";
+  EXPECT_LT(first_max, 100.0) << "the first repeat climbed towards the cap";
+  expect_equal_outputs(dir / "sim", dir / "run");
+  expect_complete_without_misses(dir / "run", kAgents);
+}
+
 // An agent's thread is stopped between two steps, its participant destroyed
 // (as a process that exits): the world waits, drops it as silent (these
 // agents are "remote" to it: it cannot watch a thread through /proc), and

@@ -64,6 +64,10 @@ struct StepState {
   std::vector<Clock::time_point> alive_at;
   std::vector<std::string> drop_reason;  // non-empty: dropped during this step
   int answered = 0, dropped = 0;
+  Backoff::Duration first_repeat{0};
+  // A control it took was marked repaired: a timed repeat completed this
+  // step, so its length is the repair's, not a healthy step's.
+  bool repaired = false;
 
   int index_of(int id) const {
     const auto it = std::lower_bound(agents.begin(), agents.end(), id,
@@ -240,7 +244,7 @@ class WorldSession {
     if (await_target(k + 1) == Outcome::Ended) return Outcome::Ended;  // the metrics of step k + 1 need it
     const int misses = judge_controls(s, k);
     if (advance(s, k) == Outcome::Ended) return Outcome::Ended;
-    record_step(misses, step_start, k);
+    record_step(misses, step_start, k, s.repaired);
     return Outcome::Continue;
   }
 
@@ -256,11 +260,12 @@ class WorldSession {
     s.rejected_since.resize(n);
     s.alive_at.assign(n, Clock::now());
     s.drop_reason.resize(n);
-    const auto first = Backoff::first_repeat(step_time_.get(), options_.repeat_first, options_.repeat_cap);
-    s.resend.assign(n, Backoff(first, options_.repeat_cap));
+    s.first_repeat = Backoff::first_repeat(step_time_.get(), options_.repeat_first, options_.repeat_cap);
+    s.resend.assign(n, Backoff(s.first_repeat, options_.repeat_cap));
+    first_repeat_max_ = std::max(first_repeat_max_, s.first_repeat);
     s.late_resend.assign(n, LateMatchResend{});
     for (std::size_t i = 0; i < n; ++i) {
-      send_body(s, static_cast<int>(i), target, k);
+      send_body(s, static_cast<int>(i), target, k, false);
       s.resend[i].restart(Clock::now());
     }
     return s;
@@ -315,13 +320,14 @@ class WorldSession {
     return Outcome::Continue;
   }
 
-  void record_step(int misses, Clock::time_point step_start, int k) {
+  void record_step(int misses, Clock::time_point step_start, int k, bool repaired) {
     io::StepExtras extras;
     extras.alive = static_cast<int>(sim_->agents().size());
     extras.neighbour_misses = misses;
     extras.step_wall_s = seconds_since(step_start);
     if (k == 0) first_step_s_ = extras.step_wall_s;
-    else step_time_.record(Clock::now() - step_start);
+    else if (!repaired) step_time_.record(Clock::now() - step_start);  // Karn's rule: backoff.hpp
+    if (repaired) ++repaired_steps_;
     recorder_->record_step(sim_->step_index(), sim_->time(), metrics_now(),
                            feed_ ? feed_->at(sim_->step_index())->q : scenario_.target->position(sim_->time()),
                            sim_->agents(), extras);
@@ -329,7 +335,8 @@ class WorldSession {
                std::to_string(sim_->agents().size()));
   }
 
-  void send_body(StepState& s, int i, const TargetState& target, int k) {
+  // `repeat`: a timed re-send (the agent then marks its control repaired).
+  void send_body(StepState& s, int i, const TargetState& target, int k, bool repeat) {
     const AgentState& a = s.agents[i];
     Body b;
     b.id = a.id;
@@ -342,6 +349,8 @@ class WorldSession {
     b.expected_neighbours = s.expected[i];
     b.alive = s.alive();
     b.cell_origin = to_vec3(s.cell_origin);
+    b.repeat = repeat;
+    b.first_repeat_us = static_cast<std::uint32_t>(s.first_repeat.count());
     slots_[a.id].body_writer->write(b);
   }
 
@@ -380,7 +389,7 @@ class WorldSession {
         const bool repeat = s.resend[i].due(now), burst = s.late_resend[i].due(now);
         if (revised || repeat || burst) {
           ++body_resends_;
-          send_body(s, static_cast<int>(i), target, k);
+          send_body(s, static_cast<int>(i), target, k, repeat);
           if (repeat) s.resend[i].sent(now);
           if (burst) s.late_resend[i].sent(now);
         }
@@ -475,6 +484,7 @@ class WorldSession {
     }
     s.control[i] = c;
     ++s.answered;
+    s.repaired = s.repaired || c.repaired;
   }
 
   void reject(const Control& c, const std::string& what) {
@@ -576,6 +586,11 @@ class WorldSession {
     extras.integer("controls_rejected", rejected_);
     extras.integer("controls_from_impostors", impostors_.count());
     extras.integer("body_resends", body_resends_);
+    // Steps that a timed repeat completed, and the longest first-repeat
+    // interval of any step: under steady loss it must stay near the healthy
+    // step time, not climb to the cap (Karn's rule, backoff.hpp).
+    extras.integer("repaired_steps", repaired_steps_);
+    extras.number("first_repeat_ms_max", std::chrono::duration<double, std::milli>(first_repeat_max_).count());
     extras.integer("join_requests_refused", static_cast<std::int64_t>(refused_.size()));
     extras.number("join_s", std::chrono::duration<double>(stepping_start_ - run_start_).count());
     extras.number("first_step_s", first_step_s_);
@@ -626,7 +641,8 @@ class WorldSession {
   HealthyStepTime step_time_;
   double first_step_s_ = 0.0;
   std::string reason_;
-  std::int64_t misses_ = 0, exact_ = 0, inexact_ = 0, rejected_ = 0, body_resends_ = 0;
+  std::int64_t misses_ = 0, exact_ = 0, inexact_ = 0, rejected_ = 0, body_resends_ = 0, repaired_steps_ = 0;
+  Backoff::Duration first_repeat_max_{0};
   std::vector<int> dropped_, joined_late_;
   std::set<int> reported_bad_;
 };

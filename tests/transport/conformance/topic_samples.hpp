@@ -183,16 +183,16 @@ inline ft::RunStatus rich_sample() {
 template <>
 inline ft::Body rich_sample() {
   return {17, 123456, 1.0 / 3.0, {1.5, -2.25, 1e-300}, {-0.0, 4.9e-324, -1.7976931348623157e308},
-          {10, 20, 30}, {0.1, 0.2, 0.3}, 9, 118, {-45.5, 1e-308, 0.25}};
+          {10, 20, 30}, {0.1, 0.2, 0.3}, 9, 118, {-45.5, 1e-308, 0.25}, true, 4294967295u};
 }
 template <>
 inline ft::NeighbourState rich_sample() {
   return {-9, 4294967295u, {1.0 / 7, -1.0 / 9, 1e-310}, {123456.789, -0.5, 2.0}, {-0.0, 4.9e-324, 1e300},
-          {-1.0 / 3, 2.5, -7.0}, -2147483647};
+          {-1.0 / 3, 2.5, -7.0}, -2147483647, true};
 }
 template <>
 inline ft::Control rich_sample() {
-  return {12, 345, {-0.001, 0.002, 1.0 / 3}, 8, 0x9E3779B97F4A7C15ull, {11, 9, 0xFFFFFFFFFFull, 4, 1ull << 40, 2, 3}};
+  return {12, 345, {-0.001, 0.002, 1.0 / 3}, 8, 0x9E3779B97F4A7C15ull, {11, 9, 0xFFFFFFFFFFull, 4, 1ull << 40, 2, 3}, true};
 }
 template <>
 inline ft::TargetSample rich_sample() {

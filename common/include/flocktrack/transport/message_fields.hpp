@@ -18,11 +18,11 @@
 #define FLOCKTRACK_ROSTER_FIELDS(X) X(run_id) X(participants)
 #define FLOCKTRACK_RUN_STATUS_FIELDS(X) X(run_id) X(phase) X(step) X(reason)
 #define FLOCKTRACK_BODY_FIELDS(X) \
-  X(id) X(step) X(t) X(q) X(p) X(target_q) X(target_p) X(expected_neighbours) X(alive) X(cell_origin)
-#define FLOCKTRACK_NEIGHBOUR_STATE_FIELDS(X) X(id) X(step) X(q) X(p) X(estimate_q) X(estimate_p) X(degree)
+  X(id) X(step) X(t) X(q) X(p) X(target_q) X(target_p) X(expected_neighbours) X(alive) X(cell_origin) X(repeat) X(first_repeat_us)
+#define FLOCKTRACK_NEIGHBOUR_STATE_FIELDS(X) X(id) X(step) X(q) X(p) X(estimate_q) X(estimate_p) X(degree) X(repeat)
 #define FLOCKTRACK_STEP_LOAD_FIELDS(X) \
   X(state_rx_samples) X(state_rx_in_range) X(rx_bytes) X(tx_samples) X(tx_bytes) X(discovery_events) X(rejected_samples)
-#define FLOCKTRACK_CONTROL_FIELDS(X) X(id) X(step) X(u) X(neighbour_count) X(neighbour_checksum) X(load)
+#define FLOCKTRACK_CONTROL_FIELDS(X) X(id) X(step) X(u) X(neighbour_count) X(neighbour_checksum) X(load) X(repaired)
 #define FLOCKTRACK_TARGET_SAMPLE_FIELDS(X) X(run_id) X(step) X(t) X(q) X(p)
 
 // Every message (and the nested StepLoad) with its list: M(Type, FIELDS).

@@ -78,6 +78,13 @@ struct Body {
   // flock's centre of mass, the same for every agent of the step. It orders
   // only the transport (cells.hpp), never a control law.
   Vec3 cell_origin{};
+  // Repair timing (Karn's rule): `repeat` marks a timed re-send, so that a
+  // step that waited for one is not taken as the time a healthy step takes;
+  // `first_repeat_us` is the world's first-repeat interval of this step,
+  // which the agents use for their own repeats: one estimate, at the one
+  // process that sees every step whole.
+  bool repeat = false;
+  std::uint32_t first_repeat_us = 0;
 };
 
 // agent -> agents in range: the state it used for `step`. Law consensus adds
@@ -91,6 +98,7 @@ struct NeighbourState {
   Vec3 estimate_q{};
   Vec3 estimate_p{};
   std::int32_t degree = 0;
+  bool repeat = false;  // a timed repeat (a late-match re-send is not one)
 };
 
 // What an agent's transport did during one step, reported to the world.
@@ -112,6 +120,10 @@ struct Control {
   std::int32_t neighbour_count = 0;
   std::uint64_t neighbour_checksum = 0;  // see neighbour_checksum() in common
   StepLoad load;
+  // This copy is a timed repeat, or the agent's body or a neighbour state it
+  // used first arrived as one: the step's length then says how long the
+  // repair waited, not how long a step takes, and the world leaves it out.
+  bool repaired = false;
 };
 
 // external target source -> world: the target's state at `step` (t = step·dt),
