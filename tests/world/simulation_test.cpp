@@ -153,6 +153,23 @@ TEST(Simulation, AddAgentsPutsJoinersAtTheRearAndTheyStepWithTheFlock) {
   EXPECT_NE(sim.agents()[8].q, joiners[0].q);  // it moved
 }
 
+// Real time admits joiners one at a time: each is placed from the flock as it
+// stands, the earlier joiners of the step included, at the slot first_slot says.
+TEST(Simulation, AddAgentsOneAtATimeTakesTheSlotItIsGiven) {
+  const RunModel s = tiny();
+  Simulation sim(s, Law::MultiCom, initial_of(s));
+  for (int k = 0; k < 10; ++k) sim.step();
+  const AgentState first = sim.add_agents(std::vector<int>{8}, 0).front();
+  const std::vector<AgentState> with_first(sim.agents().begin(), sim.agents().end());
+  const AgentState second = sim.add_agents(std::vector<int>{9}, 1).front();
+  const AgentState want = rear_join_state(with_first, sim.target_now(), s.params.d, 9, 1);
+  EXPECT_EQ(second.q, want.q);
+  EXPECT_EQ(second.p, want.p);
+  EXPECT_NE(second.q, first.q);
+  ASSERT_EQ(sim.agents().size(), 10u);
+  EXPECT_EQ(sim.agents().back().id, 9);
+}
+
 TEST(Simulation, AddAgentsRefusesIdsOutOfOrderAndLawConsensus) {
   const RunModel s = tiny();
   Simulation sim(s, Law::MultiCom, initial_of(s));

@@ -68,18 +68,6 @@ struct Slot {
   bool first_control_logged = false;
 };
 
-// The scenario's target, `offset` seconds later: the target of a Simulation
-// rebuilt mid-run (its clock starts at 0 again).
-class ShiftedMotion final : public target::Motion {
- public:
-  ShiftedMotion(std::shared_ptr<const target::Motion> base, double offset) : base_(std::move(base)), offset_(offset) {}
-  Vec position(double t) const override { return base_->position(t + offset_); }
-
- private:
-  std::shared_ptr<const target::Motion> base_;
-  double offset_;
-};
-
 class RealtimeSession {
  public:
   RealtimeSession(transport::Participant& p, const RunModel& scenario, const WorldOptions& options,
@@ -104,8 +92,7 @@ class RealtimeSession {
  private:
   enum Outcome { Ok, Ended };
 
-  // The run's step and time: the Simulation counts from the last join (see add_late_agent).
-  int step_index() const { return first_step_ + sim_->step_index(); }
+  int step_index() const { return sim_->step_index(); }
   double sim_time() const { return step_index() * scenario_.dt; }
 
   // ---- joining (as in lock-step) ----------------------------------------------------
@@ -181,27 +168,18 @@ class RealtimeSession {
                std::to_string(j.pid));
   }
 
-  // A late joiner enters the flock where the scenario says (join_state). The
-  // Simulation has no add_agent: it is rebuilt from the current state, its
-  // target shifted by the steps taken, and counts steps from here
-  // (first_step_). False (and logged) if the new state is refused.
+  // A late joiner enters the flock where the scenario says (join_state),
+  // placed from the flock as it stands, earlier joiners of this step
+  // included, beside them. False (and logged) if the new state is refused.
   bool add_late_agent(int id) {
     const int k = step_index();
-    std::vector<AgentState> flock(sim_->agents().begin(), sim_->agents().end());
-    const AgentState joiner =
-        join_state(scenario_.join_placement, flock, sim_->target_now(), scenario_.params.d, id, late_batch_index(k));
-    flock.push_back(joiner);
-    RunModel shifted = scenario_;  // the Simulation keeps its own copy
-    shifted.target = std::make_shared<ShiftedMotion>(scenario_.target, k * scenario_.dt);
+    AgentState joiner;
     try {
-      Simulation rebuilt(shifted, options_.law, flock);
-      sim_.reset();
-      sim_.emplace(std::move(rebuilt));
+      joiner = sim_->add_agents(std::span<const int>(&id, 1), late_batch_index(k)).front();
     } catch (const std::exception& e) {
       spdlog::error("world: cannot add late agent {} at step {}: {}", id, k, e.what());
       return false;
     }
-    first_step_ = k;
     slots_[id].last_control = Clock::now();
     slots_[id].joined_at = k;
     joined_late_.push_back(id);
@@ -515,7 +493,6 @@ class RealtimeSession {
   std::map<std::uint32_t, std::vector<int>> truth_;  // body step -> true neighbour count by id
 
   std::optional<Simulation> sim_;
-  int first_step_ = 0;  // the run's step at sim_'s step 0
   int batch_step_ = -1, batch_count_ = 0;
   std::vector<int> joined_late_;
   std::optional<io::RunRecorder> recorder_;

@@ -72,7 +72,7 @@ void Simulation::remove_agent(int id) {
   grid_.find(agents_, model_.params.r, model_.dimensions, neighbours_);
 }
 
-std::vector<AgentState> Simulation::add_agents(std::span<const int> ids) {
+std::vector<AgentState> Simulation::add_agents(std::span<const int> ids, int first_slot) {
   if (model_.law == Law::Consensus)
     throw std::invalid_argument("law consensus: agents joining a running flock are not modelled");
   if (agents_.empty()) throw std::invalid_argument("no agent left to join at the rear of");
@@ -84,7 +84,7 @@ std::vector<AgentState> Simulation::add_agents(std::span<const int> ids) {
                                   std::to_string(last));
     last = ids[j];
     joiners.push_back(
-        join_state(scenario_.join_placement, agents_, target_now(), model_.params.d, ids[j], static_cast<int>(j)));
+        join_state(scenario_.join_placement, agents_, target_now(), model_.params.d, ids[j], first_slot + static_cast<int>(j)));
   }
   check_bounds(joiners, step_);
   agents_.insert(agents_.end(), joiners.begin(), joiners.end());

@@ -64,10 +64,12 @@ class Simulation {
   // Agents joining the running flock now (before this step's controls), one
   // per id (ascending, above every id in the flock), placed by the
   // scenario's rule (join_state, join_placement.hpp) from the flock as it
-  // stands, the j-th at slot j; returns their states. Throws std::invalid_argument for
-  // ids out of order, an empty flock, or law Consensus (whose estimates a
-  // mid-step join would put a round ahead: not modelled).
-  std::vector<AgentState> add_agents(std::span<const int> ids);
+  // stands, the j-th at slot first_slot + j (first_slot: how many joined
+  // this step already, one call at a time as in real time); returns their
+  // states. Throws std::invalid_argument for ids out of order, an empty
+  // flock, or law Consensus (whose estimates a mid-step join would put a
+  // round ahead: not modelled).
+  std::vector<AgentState> add_agents(std::span<const int> ids, int first_slot = 0);
 
   FlockMetrics metrics() const;
 
