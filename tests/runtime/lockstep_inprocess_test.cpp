@@ -188,6 +188,31 @@ TEST(EdgeCases, LateJoinerIsWaitedForAndAnExtraOneIsRefused) {
   expect_complete_without_misses(dir / "run", kAgents);
 }
 
+// A Multi-CoM run in which `probability` of every best-effort delivery
+// (bodies, states, controls) is lost, world and agents repeating from
+// `first` up to `cap`: it must end as flocktrack sim's, without a miss.
+inprocess::BusStats run_lossy(const RunModel& s, const fs::path& dir, double probability, std::uint64_t seed,
+                              std::chrono::milliseconds first, std::chrono::milliseconds cap) {
+  write_sim_reference(s, Law::MultiCom, dir / "sim");
+  LossModel loss;
+  loss.drop_probability = probability;
+  loss.seed = seed;
+  world::WorldOptions w = world_options(dir / "run", Law::MultiCom);
+  w.repeat_first = first;
+  w.repeat_cap = cap;
+  agent::AgentOptions a;
+  a.repeat_first = first;
+  a.repeat_cap = cap;
+  InProcessRun run(s, w, a, loss);
+  run.start_world();
+  for (int i = 0; i < kAgents; ++i) run.start_agent();
+  run.wait();
+  expect_clean_end(run, kAgents);
+  expect_equal_outputs(dir / "sim", dir / "run");
+  expect_complete_without_misses(dir / "run", kAgents);
+  return run.bus().stats();
+}
+
 // Under steady loss nearly every step needs a timed repeat and so lasts about
 // as long as the first repeat. Those steps are left out of the healthy step
 // time (Karn's rule): otherwise the first repeat, twice that time, climbed
@@ -199,31 +224,13 @@ TEST(EdgeCases, SteadyLossDoesNotStretchTheFirstRepeat) {
   LogCapture log;
   const fs::path dir = scratch_dir();
   const RunModel s = sine(kAgents, 150);
-  write_sim_reference(s, Law::MultiCom, dir / "sim");
-
-  LossModel loss;
-  loss.drop_probability = 0.15;
-  loss.seed = 7;
-  world::WorldOptions w = world_options(dir / "run", Law::MultiCom);
-  w.repeat_first = 5ms;
-  w.repeat_cap = 400ms;
-  agent::AgentOptions a;
-  a.repeat_first = 5ms;
-  a.repeat_cap = 400ms;
-  InProcessRun run(s, w, a, loss);
-  run.start_world();
-  for (int i = 0; i < kAgents; ++i) run.start_agent();
-  run.wait();
-
-  expect_clean_end(run, kAgents);
+  run_lossy(s, dir, 0.15, 7, 5ms, 400ms);
   const fs::path summary = dir / "run" / "summary.json";
   const int repaired = std::stoi(summary_field(summary, "repaired_steps"));
   const double first_max = std::stod(summary_field(summary, "first_repeat_ms_max"));
   std::printf("repaired steps %d of %d, longest first repeat %.1f ms (cap 400)\n", repaired, s.steps, first_max);
   EXPECT_GT(repaired, s.steps / 2) << "with 15 % loss most steps need a timed repeat";
   EXPECT_LT(first_max, 100.0) << "the first repeat climbed towards the cap";
-  expect_equal_outputs(dir / "sim", dir / "run");
-  expect_complete_without_misses(dir / "run", kAgents);
 }
 
 // An agent's thread is stopped between two steps, its participant destroyed
@@ -318,37 +325,17 @@ TEST(EdgeCases, StoppedAgentsNeighboursAreNotDropped) {
   stop_agent_mid_run(s, busiest_agent(s, Law::MultiCom));
 }
 
-// 10 % of every best-effort delivery (bodies, states, controls) is lost:
-// the nodes' repeats repair it, so lock-step trades time, never correctness.
-// Short repeat intervals keep the repairs quick.
+// 10 % of every best-effort delivery is lost: the nodes' repeats repair it,
+// so lock-step trades time, never correctness. Short repeat intervals keep
+// the repairs quick.
 TEST(EdgeCases, LostSamplesCostTimeNeverCorrectness) {
   LogCapture log;
   const fs::path dir = scratch_dir();
-  const RunModel s = sine(kAgents, 60);
-  write_sim_reference(s, Law::MultiCom, dir / "sim");
-
-  LossModel loss;
-  loss.drop_probability = 0.1;
-  loss.seed = 12;
-  world::WorldOptions w = world_options(dir / "run", Law::MultiCom);
-  w.repeat_first = 2ms;
-  w.repeat_cap = 10ms;
-  agent::AgentOptions a;
-  a.repeat_first = 2ms;
-  a.repeat_cap = 10ms;
-  InProcessRun run(s, w, a, loss);
-  run.start_world();
-  for (int i = 0; i < kAgents; ++i) run.start_agent();
-  run.wait();
-
-  expect_clean_end(run, kAgents);
-  const auto stats = run.bus().stats();
+  const auto stats = run_lossy(sine(kAgents, 60), dir, 0.1, 12, 2ms, 10ms);
   std::printf("lost %llu of %llu best-effort deliveries\n", static_cast<unsigned long long>(stats.samples_lost),
               static_cast<unsigned long long>(stats.samples_lost + stats.samples_delivered));
   EXPECT_GT(stats.samples_lost, 100u);
   EXPECT_NE(summary_field(dir / "run" / "summary.json", "body_resends"), "0");
-  expect_equal_outputs(dir / "sim", dir / "run");
-  expect_complete_without_misses(dir / "run", kAgents);
 }
 
 // A reader that matched but never delivers (seen once through Fast DDS's
