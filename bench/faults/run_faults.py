@@ -181,12 +181,13 @@ def main():
     ap.add_argument("--figures", default=os.path.join(ROOT, "docs", "figures"))
     ap.add_argument("--plot-only", action="store_true")
     args = ap.parse_args()
+    csv_paths = args.csv.split(",")  # a sweep writes the first; --plot-only reads them all
     if not args.plot_only:
         # SIGTERM (or SIGINT, ignored in a background job) stops the sweep cleanly: the CSV has every point so far
         signal.signal(signal.SIGTERM, signal.default_int_handler)
         signal.signal(signal.SIGINT, signal.default_int_handler)
         os.makedirs(args.runs, exist_ok=True)
-        kept = read_rows(args.csv.split(",")[0])
+        kept = read_rows(csv_paths[0])
         rows = []
         losses = [float(x) for x in args.loss.split(",") if x]
         delays = [float(x) for x in args.delay.split(",") if x and float(x) > 0]
@@ -203,11 +204,12 @@ def main():
                           f"agents final {r['agents_final']} ({r['wall_s']} s, load {r['load1']})",
                           flush=True)
                     # written as it goes: a long sweep cut short keeps what it measured
-                    with open(args.csv.split(",")[0], "w", newline="") as f:
+                    with open(csv_paths[0], "w", newline="") as f:
                         w = csv.DictWriter(f, FIELDS)
                         w.writeheader()
                         w.writerows(merged(kept, rows))
-    rows = [r for path in args.csv.split(",") for r in read_rows(path)]  # --plot-only may name several
+    rows = [r for path in csv_paths for r in read_rows(path)]
+    os.makedirs(args.figures, exist_ok=True)
     plot(rows, args.figures)
     # real time at no fault against lock-step
     for r in rows:
