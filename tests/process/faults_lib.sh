@@ -128,7 +128,8 @@ while time.monotonic() < end:
 }
 
 # The preamble of the real-time launcher tests (realtime*.sh, join, delay).
-RT=(--mode realtime --time-scale 0.1 --control-hz 50)
+RT_TIME_SCALE=0.1
+RT=(--mode realtime --time-scale "$RT_TIME_SCALE" --control-hz 50)
 # launch_and_wait RUN AGENTS [flocktrack run args...]: runs `flocktrack run`
 # on the sine scenario ($SCENARIO if set) with --agents AGENTS --out RUN (its output in
 # $WORK/launcher.txt), owns it and, once AGENTS have ids, its children;

@@ -28,8 +28,9 @@ own_run "$run" || true
 for pid in $(awk '$1 ~ /^agent-/ {print $2}' "$run/logs/pids.txt"); do
   for task in /proc/"$pid"/task/*; do renice -n 19 -p "${task##*/}" > /dev/null 2>&1 || true; done
 done
-# The hogs outlast the run's wall time (STEPS x dt / time scale 0.1), bounded by themselves.
-wall=$(awk -v k="$STEPS" 'BEGIN { printf "%d", k * 0.002 / 0.1 + 10 }')
+# The hogs outlast the run's wall time (STEPS x dt / time scale), bounded by themselves.
+dt=$(awk '$1 == "dt:" {print $2}' "$SRC/scenarios/sine.pbtxt")
+wall=$(awk -v k="$STEPS" -v dt="$dt" -v scale="$RT_TIME_SCALE" 'BEGIN { printf "%d", k * dt / scale + 10 }')
 hogs=()
 for h in $(seq "$HOGS"); do
   cpu_hog "$wall"
