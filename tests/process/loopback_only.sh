@@ -16,12 +16,20 @@ fi
 "$BIN/flocktrack" run --scenario "$SRC/scenarios/sine.pbtxt" --law multi --agents 4 --steps 1500 --dds "$DDS" \
   --domain "$DOMAIN" --out "$WORK/run" > "$WORK/launcher.txt" 2>&1 &
 launcher=$!
-trap 'kill $launcher 2>/dev/null || true' EXIT
-for _ in $(seq 1 600); do
-  [ -s "$WORK/run/metrics.csv" ] && [ "$(wc -l < "$WORK/run/metrics.csv")" -gt 20 ] && break
-  sleep 0.5
+held=
+trap 'kill $launcher 2>/dev/null || true; [ -n "$held" ] && kill -CONT "$held" 2>/dev/null || true' EXIT
+# Once it steps, one agent is stopped: lock-step waits for it, so every
+# process and socket of the run is still there when they are listed (4
+# agents run 1,500 steps in about a second: a look "during the run" without
+# this came after the agents had exited).
+for _ in $(seq 1 1200); do
+  [ -s "$WORK/run/metrics.csv" ] && [ -s "$WORK/run/logs/pids.txt" ] && break
+  sleep 0.05
 done
 [ -s "$WORK/run/logs/pids.txt" ] || fail "no pids.txt"
+held=$(awk '$1 ~ /^agent-/ {print $2; exit}' "$WORK/run/logs/pids.txt")
+[ -n "$held" ] || fail "no agent in pids.txt: $(cat "$WORK/run/logs/pids.txt")"
+kill -STOP "$held" || fail "agent $held is gone before its sockets were listed (the run ended first?)"
 # The launcher and all its descendants.
 tree=$launcher frontier=$launcher
 while [ -n "$frontier" ]; do
@@ -37,6 +45,8 @@ sockets=$(grep -c . "$WORK/sockets.txt" || true)
 [ "$sockets" -ge 5 ] || fail "found only $sockets UDP sockets of the run (ss -uanp): $(cat "$WORK/sockets.txt")"
 bad=$(awk '{print $4}' "$WORK/sockets.txt" | grep -vE '^127\.' || true)
 [ -z "$bad" ] || fail "$(echo "$bad" | wc -l) of $sockets UDP sockets bound outside 127.x ($DDS): $(echo $bad)"
+kill -CONT "$held"
+held=
 wait $launcher || fail "run failed: $(tail -3 "$WORK/launcher.txt")"
 trap - EXIT
 seen=none
