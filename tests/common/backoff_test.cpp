@@ -56,15 +56,27 @@ TEST(LateMatchResend, NowThenFourAndEightMsLaterThenNoMore) {
 TEST(HealthyStepTime, IsTheMedianOfTheLast32Steps) {
   HealthyStepTime t;
   EXPECT_EQ(t.get(), milliseconds(0));
-  t.record(milliseconds(40));
+  t.record(milliseconds(40), false);
   EXPECT_EQ(t.get(), milliseconds(40));
-  for (int i = 0; i < 10; ++i) t.record(milliseconds(60));
-  for (int i = 0; i < 5; ++i) t.record(milliseconds(900));  // steps with a repair do not raise it
+  for (int i = 0; i < 10; ++i) t.record(milliseconds(60), false);
+  for (int i = 0; i < 5; ++i) t.record(milliseconds(900), false);  // a few slow steps do not raise it
   EXPECT_EQ(t.get(), milliseconds(60));
-  t.record(milliseconds(10));  // nor does one unusually quick step lower it
+  t.record(milliseconds(10), false);  // nor does one unusually quick step lower it
   EXPECT_EQ(t.get(), milliseconds(60));
-  for (int i = 0; i < 32; ++i) t.record(milliseconds(90));
+  for (int i = 0; i < 32; ++i) t.record(milliseconds(90), false);
   EXPECT_EQ(t.get(), milliseconds(90));  // the older steps have left the window
+}
+
+// Karn's rule: under steady loss every step lasts its first repeat; were
+// those steps counted, the median would follow them to the cap.
+TEST(HealthyStepTime, LeavesOutTheStepsATimedRepeatCompleted) {
+  HealthyStepTime t;
+  for (int i = 0; i < 8; ++i) t.record(milliseconds(20), false);
+  for (int i = 0; i < 100; ++i) t.record(milliseconds(500), true);
+  EXPECT_EQ(t.get(), milliseconds(20));
+  t.record(milliseconds(200), false);  // a slow step without a repair (a loaded machine) counts
+  for (int i = 0; i < 8; ++i) t.record(milliseconds(200), false);
+  EXPECT_EQ(t.get(), milliseconds(200));
 }
 
 }  // namespace

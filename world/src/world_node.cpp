@@ -326,7 +326,7 @@ class WorldSession {
     extras.neighbour_misses = misses;
     extras.step_wall_s = seconds_since(step_start);
     if (k == 0) first_step_s_ = extras.step_wall_s;
-    else if (!repaired) step_time_.record(Clock::now() - step_start);  // Karn's rule: backoff.hpp
+    else step_time_.record(Clock::now() - step_start, repaired);
     if (repaired) ++repaired_steps_;
     recorder_->record_step(sim_->step_index(), sim_->time(), metrics_now(),
                            feed_ ? feed_->at(sim_->step_index())->q : scenario_.target->position(sim_->time()),

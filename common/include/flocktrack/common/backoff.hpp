@@ -81,16 +81,16 @@ class LateMatchResend {
   Clock::time_point due_{};
 };
 
-// How long a healthy step takes: the median of the last 32 steps the caller
-// records. The first repeat is scaled on it. Not on the mean, which a few
+// How long a healthy step takes: the median of the last 32 steps that no
+// timed repeat completed. The first repeat is scaled on it. Not on the mean, which a few
 // very slow steps (loss, a paused process) would pull up until every repair
 // waited for the cap; and not on the shortest step, which on a shared, noisy
 // machine is far below a typical one, so that ordinary steps repeated their
 // samples for nothing and loaded the machine further (at 60 agents under
 // load, ~0.2 needless repeats per agent-step).
 //
-// The caller leaves out the steps that a timed repeat completed (Karn's rule,
-// as TCP leaves retransmitted segments out of its round-trip estimate): such
+// A step that a timed repeat completed is left out (Karn's rule, as TCP
+// leaves retransmitted segments out of its round-trip estimate): such
 // a step lasts as long as the first repeat, so under steady loss, where
 // every step needs one, the median would climb to twice itself and on to the
 // cap, and every step would wait for the cap. A slow step that no repeat
@@ -98,7 +98,8 @@ class LateMatchResend {
 // follow.
 class HealthyStepTime {
  public:
-  void record(Backoff::Clock::duration step) {
+  void record(Backoff::Clock::duration step, bool repaired) {
+    if (repaired) return;
     recent_[next_++ % recent_.size()] = step;
     count_ = std::min(count_ + 1, recent_.size());
   }
