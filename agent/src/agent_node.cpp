@@ -183,10 +183,12 @@ class Session {
                          neighbours_.size(), body_.expected_neighbours, body_.alive, everyone_states_.size());
             next_report = now + std::chrono::seconds(5);
           }
-          if (renewal.due(now)) {
+          if (k_ > 0 && renewal.due(now)) {
             // Repeats cannot cross a match that never completed (seen once
             // in 270,000 agent-steps through the discovery server): fresh
             // readers are announced afresh, and writers re-send on the match.
+            // Never at step 0: there every agent's first readers are still
+            // being discovered, and renewing them only adds to that load.
             spdlog::info("agent {}: step {}: renewing the state readers", id_, k_);
             exchange_->renew();
           }

@@ -33,7 +33,9 @@ struct Tuning {
   bool recreate = false;           // change partitions by recreating the endpoint, as Cyclone DDS must:
                                    // Cyclone 0.10 ignores a remote endpoint's live partition change
   bool lock_ids = true;            // claim participant indices with lock files
-  int ds_sync_ms = 250;            // discovery-server client sync period
+  int ds_sync_ms = 5000;           // discovery-server client sync period: how often a client re-sends its
+                                   // participant announcement to the server. 250 ms melted 120-agent
+                                   // runs down at step 0 on a host with slow syscalls (ladder row 20)
   int shm_kib = 0;                 // > 0: user data between participants of one host over shared
                                    // memory segments of this size (discovery stays on UDP)
   std::string id_dir;              // lock file directory, default default_lock_dir()
