@@ -48,6 +48,9 @@ for p in "${hogs[@]}"; do kill "$p" 2> /dev/null || true; done
 # The world said whom the long step waited for, the paused agent among them.
 grep -qE "waits for [0-9]+ agent\(s\) after [0-9]+ s: ([0-9]+, )*$VICTIM_ID(,|$)" "$run/logs/world.log" ||
   fail "the world never reported waiting for agent $VICTIM_ID: $(grep -m3 'waits for' "$run/logs/world.log")"
+# ... and the launcher said so too, where the user looks.
+grep -qE "^flocktrack run: step [0-9]+ waits for [0-9]+ agent\(s\) after [0-9]+ s" "$WORK/launcher.txt" ||
+  fail "the launcher never said the run was waiting: $(tail -3 "$WORK/launcher.txt")"
 assert_clean_run "$run/summary.json" "$AGENTS"
 assert_identical "$WORK/sim" "$run"
 bad=$(awk -F, 'NR > 1 && $3 != 0 {print $1 "=" $3}' "$run/logs/processes.csv" | paste -sd' ')

@@ -3,6 +3,7 @@
 #include <poll.h>
 #include <unistd.h>
 
+#include <iostream>
 #include <sstream>
 
 namespace flocktrack::cli {
@@ -28,6 +29,12 @@ void WorldOutput::handle(const std::string& text, const std::function<void(int)>
     if (line >> id >> pid) id_of_pid_[pid] = id;
   }
   if (word == "progress" && line >> alive_ && on_progress) on_progress(a);
+  // A step that waits long is said where the user looks, not only in
+  // world.log: a run that stands still must not look like a silent hang.
+  long seconds = 0;
+  if (word == "waiting" && line >> seconds)
+    std::cerr << (isatty(STDERR_FILENO) != 0 ? "\r" : "") << "flocktrack run: step " << a << " waits for " << b
+              << " agent(s) after " << seconds << " s (world.log in the logs folder names them)\n";
 }
 
 std::optional<int> WorldOutput::id_of(pid_t pid) const {

@@ -1,6 +1,7 @@
 // What the launcher learns from flocktrack-world's stdout (--progress):
-// "joined <count> <n> <id> <pid>" as each agent joins and "progress <step>
-// <steps> <alive>" as the run advances.
+// "joined <count> <n> <id> <pid>" as each agent joins, "progress <step>
+// <steps> <alive>" as the run advances, and "waiting <step> <agents>
+// <seconds>" while a step waits long (echoed on stderr).
 #pragma once
 
 #include <sys/types.h>

@@ -451,8 +451,11 @@ class WorldSession {
       if (!s.waiting_for(static_cast<int>(i))) continue;
       if (++count <= 8) who += (who.empty() ? "" : ", ") + std::to_string(s.agents[i].id);
     }
-    spdlog::info("world: step {} waits for {} agent(s) after {:.0f} s: {}{}", k, count,
-                 std::chrono::duration<double>(waited).count(), who, count > 8 ? ", ..." : "");
+    const double seconds = std::chrono::duration<double>(waited).count();
+    spdlog::info("world: step {} waits for {} agent(s) after {:.0f} s: {}{}", k, count, seconds, who,
+                 count > 8 ? ", ..." : "");
+    print_line("waiting " + std::to_string(k) + " " + std::to_string(count) + " " +
+               std::to_string(static_cast<long>(seconds)));
   }
 
   void judge(StepState& s, const Control& c, const ParticipantKey& sender, int k) {
@@ -565,7 +568,7 @@ class WorldSession {
     while (Clock::now() < until) p_.wait_for_data(milliseconds(50));
   }
 
-  void print_line(const std::string& line) {
+  void print_line(const std::string& line) const {
     if (!options_.progress_lines) return;
     // A launcher that died leaves a closed pipe: the world goes on (main ignores SIGPIPE).
     std::fputs((line + "\n").c_str(), stdout);
