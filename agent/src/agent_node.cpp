@@ -32,9 +32,12 @@ using transport::RunPhase;
 using transport::RunStatus;
 
 // When a wait has lasted long enough that a missing DDS match, not a lost
-// sample, is the likely cause: after 2 s, then doubling up to 32 s.
+// sample, is the likely cause: after `first` (2 s), then doubling up to 32 s.
 class Renewal {
  public:
+  explicit Renewal(std::chrono::seconds first = std::chrono::seconds(2))
+      : interval_(first), at_(Clock::now() + first) {}
+
   bool due(Clock::time_point now) {
     if (now < at_) return false;
     at_ = now + interval_;
@@ -43,8 +46,8 @@ class Renewal {
   }
 
  private:
-  std::chrono::seconds interval_{2};
-  Clock::time_point at_ = Clock::now() + std::chrono::seconds(2);
+  std::chrono::seconds interval_;
+  Clock::time_point at_;
 };
 
 // How a wait ended. Ended: the world completed the run or we were asked to
@@ -173,7 +176,10 @@ class Session {
 
   Wait gather() {
     auto next_report = Clock::now() + std::chrono::seconds(5);
-    Renewal renewal;
+    // Step 0 makes every agent's first matches at once: renewing its readers
+    // after 2 s there only added to a discovery load that had not settled
+    // (ladder row 20), so the first renewal of step 0 comes after 30 s.
+    Renewal renewal(std::chrono::seconds(k_ == 0 ? 30 : 2));
     const Wait w = wait_until(
         [&] {
           if (complete()) return true;
@@ -183,12 +189,10 @@ class Session {
                          neighbours_.size(), body_.expected_neighbours, body_.alive, everyone_states_.size());
             next_report = now + std::chrono::seconds(5);
           }
-          if (k_ > 0 && renewal.due(now)) {
+          if (renewal.due(now)) {
             // Repeats cannot cross a match that never completed (seen once
             // in 270,000 agent-steps through the discovery server): fresh
             // readers are announced afresh, and writers re-send on the match.
-            // Never at step 0: there every agent's first readers are still
-            // being discovered, and renewing them only adds to that load.
             spdlog::info("agent {}: step {}: renewing the state readers", id_, k_);
             exchange_->renew();
           }

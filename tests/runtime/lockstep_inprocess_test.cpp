@@ -339,9 +339,10 @@ TEST(EdgeCases, LostSamplesCostTimeNeverCorrectness) {
 }
 
 // A reader that matched but never delivers (seen once through Fast DDS's
-// discovery server): every state sent to one agent is lost until that
-// agent, after 2 s of waiting, renews its state readers; or every body from
-// its 5th on until it renews its body reader. Only the renewal ends the
+// discovery server): every state sent to one agent after its first control
+// (past step 0, whose first renewal waits 30 s) is lost until that agent,
+// after 2 s of waiting, renews its state readers; or every body from its 5th
+// on until it renews its body reader. Only the renewal ends the
 // blackout, so the run completes only if the renewal happens and the
 // writers answer the fresh match.
 struct Blackout {
@@ -360,7 +361,7 @@ TEST_P(Renewal, RenewedReadersEndABlackout) {
   const int target = busiest_agent(s, Law::MultiCom);
   const std::string body_topic = transport::dds_topic_name(Topic::Body, "a" + std::to_string(target));
 
-  std::atomic<bool> armed{false}, renewed{false};
+  std::atomic<bool> armed{false}, renewed{false}, past_step_0{false};
   std::string reader;  // written before `armed` is set
   const std::string renewal = "agent " + std::to_string(target) + ": ";
   LogCapture log([&](const std::string& m) {
@@ -368,8 +369,11 @@ TEST_P(Renewal, RenewedReadersEndABlackout) {
   });
   LossModel loss;
   loss.drop = [&](const DeliveryInfo& d) {
-    if (renewed.load() || !armed.load() || d.topic != GetParam().topic) return false;
-    return d.topic == Topic::Body ? d.dds_topic == body_topic && d.sample_index >= 4 : d.reader_participant == reader;
+    if (renewed.load() || !armed.load()) return false;
+    if (d.topic == Topic::Control && d.writer_participant == reader) past_step_0 = true;
+    if (d.topic != GetParam().topic) return false;
+    return d.topic == Topic::Body ? d.dds_topic == body_topic && d.sample_index >= 4
+                                  : past_step_0.load() && d.reader_participant == reader;
   };
   InProcessRun run(s, world_options(dir / "run", Law::MultiCom), {}, loss);
   run.start_world();
