@@ -146,7 +146,7 @@ class Session {
         [&] {
           if (have_body_) return true;
           if (k > 0 && renewal.due(Clock::now())) {  // as in gather(): a match that never completed
-            spdlog::info("agent {}: step {}: renewing the body reader", id_, k);
+            spdlog::warn("agent {}: step {}: renewing the body reader (no body yet)", id_, k);
             body_reader_ = p_.create_reader<Body>({}, transport::body_subtopic(id_));
           }
           return false;
@@ -193,7 +193,8 @@ class Session {
             // Repeats cannot cross a match that never completed (seen once
             // in 270,000 agent-steps through the discovery server): fresh
             // readers are announced afresh, and writers re-send on the match.
-            spdlog::info("agent {}: step {}: renewing the state readers", id_, k_);
+            spdlog::warn("agent {}: step {}: renewing the state readers ({} of {} neighbour states)", id_, k_,
+                         neighbours_.size(), body_.expected_neighbours);
             exchange_->renew();
           }
           return false;
