@@ -141,11 +141,18 @@ class Session {
     k_ = k;
     have_body_ = false;
     inbox_->set_step(k);
-    Renewal renewal;
+    // A body can be missing only once the world is on step k: before that
+    // the wait is the world's (it waits for another agent's control), and a
+    // renewal would only add discovery load to a machine already slow
+    // enough to make that wait (docs/lockstep-ladder.md, row 24). So the
+    // renewal's clock starts when the world's status says step k.
+    std::optional<Renewal> renewal;
     const Wait w = wait_until(
         [&] {
           if (have_body_) return true;
-          if (k > 0 && renewal.due(Clock::now())) {  // as in gather(): a match that never completed
+          if (k == 0 || world_step_ < k) return false;
+          if (!renewal) renewal.emplace();
+          if (renewal->due(Clock::now())) {  // as in gather(): a match that never completed
             spdlog::warn("agent {}: step {}: renewing the body reader (no body yet)", id_, k);
             body_reader_ = p_.create_reader<Body>({}, transport::body_subtopic(id_));
           }
@@ -336,6 +343,7 @@ class Session {
         continue;
       }
       world_seen_ = Clock::now();
+      if (s.phase == RunPhase::Running) world_step_ = std::max(world_step_, s.step);
       if (s.phase == RunPhase::Aborted && !stop_.load())  // a run that did not complete is no success
         return fail("the world aborted the run" + (s.reason.empty() ? std::string() : ": " + s.reason));
       // In lock-step the world cannot pass step k_ + 1 (or end) without this
@@ -549,6 +557,7 @@ class Session {
   std::vector<transport::Assignment> assignments_;
   std::vector<ParticipantKey> status_senders_, senders_;
   bool warned_forged_status_ = false;
+  std::uint32_t world_step_ = 0;  // the highest step the world's status has named
   std::vector<RefusedState> refused_;
   std::set<ParticipantKey> refused_senders_;
   std::vector<Body> bodies_;

@@ -325,6 +325,48 @@ TEST(EdgeCases, StoppedAgentsNeighboursAreNotDropped) {
   stop_agent_mid_run(s, busiest_agent(s, Law::MultiCom));
 }
 
+// While one agent's controls are lost the world stays on that step, and the
+// other agents wait for their next body far longer than the 2 s after which
+// a missing body renews the body reader. They must not renew it: the world
+// has not sent that body. Such renewals (every agent that had finished a
+// slow step 0) were discovery load on an overloaded machine
+// (docs/lockstep-ladder.md, row 24).
+TEST(EdgeCases, NoBodyRenewalWhileTheWorldIsStillOnTheStepBefore) {
+  const fs::path dir = scratch_dir();
+  const RunModel s = sine(kAgents, 12);
+  write_sim_reference(s, Law::MultiCom, dir / "sim");
+  std::atomic<int> renewals{0};
+  LogCapture log([&](const std::string& m) {
+    if (m.find("renewing the body reader") != std::string::npos) ++renewals;
+  });
+  std::atomic<bool> armed{false};
+  std::atomic<std::int64_t> lose_until_ns{0};  // 0: not started
+  std::string victim;                          // written before `armed` is set
+  LossModel loss;
+  loss.drop = [&](const DeliveryInfo& d) {
+    if (!armed.load() || d.topic != Topic::Control || d.writer_participant != victim || d.sample_index < 3)
+      return false;
+    const std::int64_t now = std::chrono::steady_clock::now().time_since_epoch().count();
+    std::int64_t until = 0;
+    const std::int64_t window = std::chrono::nanoseconds(4500ms).count();
+    lose_until_ns.compare_exchange_strong(until, now + window);
+    return now < lose_until_ns.load();
+  };
+  InProcessRun run(s, world_options(dir / "run", Law::MultiCom), {}, loss);
+  run.start_world();
+  for (int i = 0; i < kAgents; ++i) run.start_agent();
+  ASSERT_TRUE(InProcessRun::wait_until([&] { return run.agents_with_id() == kAgents; }, 30s));
+  victim = run.participant_of(busiest_agent(s, Law::MultiCom));
+  armed = true;
+  run.wait();
+
+  expect_clean_end(run, kAgents);
+  EXPECT_NE(lose_until_ns.load(), 0) << "no control of the victim was lost";
+  EXPECT_EQ(renewals.load(), 0) << "agents renewed their body reader while the world waited for the victim";
+  expect_equal_outputs(dir / "sim", dir / "run");
+  expect_complete_without_misses(dir / "run", kAgents);
+}
+
 // 10 % of every best-effort delivery is lost: the nodes' repeats repair it,
 // so lock-step trades time, never correctness. Short repeat intervals keep
 // the repairs quick.

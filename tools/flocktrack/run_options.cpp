@@ -48,8 +48,11 @@ void declare_options(io::CommandLine& cl) {
               "is gone: a slow or paused agent costs time, never correctness)",
               io::seconds_text(world_defaults.agent_timeout))
       .option("stagger-ms", "MS", "pause between agent starts", "10")
+      // All at once: a Fast DDS client's first announcement is answered only
+      // after one discovery-server sync period (5 s), so each wave cost 5 s
+      // more (docs/lockstep-ladder.md, row 23).
       .option("wave", "K", "start agents K at a time, each wave once the previous one has joined (0: all at once)",
-              "60")
+              "0")
       .option("snapshot-every", "K", "write every agent's state every K steps",
               std::to_string(world_defaults.snapshot_every))
       .option("cells", "SIDE,MARGIN,SLACK[,REGION]",
