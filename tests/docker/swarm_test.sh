@@ -169,7 +169,19 @@ for svc in world agent discovery; do
   nets=$("$DOCKER" inspect -f '{{range $k, $v := .NetworkSettings.Networks}}{{$k}} {{end}}' "$c")
   [ "$nets" = "${STACK}_flock " ] || fail "${STACK}_$svc is on networks '$nets', not only ${STACK}_flock"
 done
-agents_done=$("$DOCKER" service ps "${STACK}_agent" --format '{{.CurrentState}}' | grep -c '^Complete' || true)
+# Each agent exits once it has seen the world's end, a moment after the
+# world's task completes: wait (bounded) until no agent task is still live,
+# then count. Counting at once failed a fresh-clone CI once: 9 of 10
+# Complete, the other's state not recorded; it passed on a rerun.
+agents_done=0 agent_states=
+until_done=$((SECONDS + 30))
+while :; do
+  agent_states=$("$DOCKER" service ps "${STACK}_agent" --format '{{.CurrentState}}' 2>/dev/null || true)
+  agents_done=$(printf '%s\n' "$agent_states" | grep -c '^Complete' || true)
+  printf '%s\n' "$agent_states" | grep -qE '^(New|Allocated|Pending|Assigned|Accepted|Preparing|Ready|Starting|Running)' || break
+  [ "$SECONDS" -lt "$until_done" ] || break
+  sleep 1
+done
 
 # ------------------------------------------------------------ checks
 leaked=$(guard_packets)
@@ -181,7 +193,8 @@ misses=$(json "$RESULTS/summary.json" "d['neighbour_misses']")
 [ "$misses" = 0 ] || fail "neighbour_misses = $misses"
 cmp "$SIM/final_state.csv" "$RESULTS/final_state.csv" || fail "final_state.csv differs from flocktrack sim"
 cmp "$SIM/metrics.csv" "$RESULTS/metrics.csv" || fail "metrics.csv differs from flocktrack sim"
-[ "$agents_done" = "$AGENTS" ] || fail "only $agents_done of $AGENTS agent tasks Complete"
+[ "$agents_done" = "$AGENTS" ] ||
+  fail "only $agents_done of $AGENTS agent tasks Complete: $(printf '%s\n' "$agent_states" | sort | uniq -c | tr '\n' ';')"
 echo "PASS: docker swarm (single node), $AGENTS agents x $STEPS steps ($VENDOR, $LAW) bit-identical to flocktrack sim," \
   "0 misses, no packet left the engine's bridges; deploy to world done ${wall}s," \
   "steps/s $(json "$RESULTS/summary.json" "round(d['steps_per_s'],1)")"
