@@ -346,10 +346,11 @@ TEST(EdgeCases, NoBodyRenewalWhileTheWorldIsStillOnTheStepBefore) {
   loss.drop = [&](const DeliveryInfo& d) {
     if (!armed.load() || d.topic != Topic::Control || d.writer_participant != victim || d.sample_index < 3)
       return false;
-    const std::int64_t now = std::chrono::steady_clock::now().time_since_epoch().count();
+    using std::chrono::nanoseconds;
+    const std::int64_t now =
+        std::chrono::duration_cast<nanoseconds>(std::chrono::steady_clock::now().time_since_epoch()).count();
     std::int64_t until = 0;
-    const std::int64_t window = std::chrono::nanoseconds(4500ms).count();
-    lose_until_ns.compare_exchange_strong(until, now + window);
+    lose_until_ns.compare_exchange_strong(until, now + nanoseconds(4500ms).count());
     return now < lose_until_ns.load();
   };
   InProcessRun run(s, world_options(dir / "run", Law::MultiCom), {}, loss);

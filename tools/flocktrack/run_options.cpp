@@ -26,6 +26,7 @@ namespace fs = std::filesystem;
 
 void declare_options(io::CommandLine& cl) {
   const world::WorldOptions world_defaults;  // the defaults, written once, in the option structs
+  const RunPlan plan_defaults;
   const std::string backends = transport::built_backends_text();
   cl.option("scenario", "FILE", "scenario file (protobuf text, e.g. scenarios/sine.pbtxt)")
       .option("law", "LAW", std::string(kLawChoices), "multi")
@@ -47,12 +48,9 @@ void declare_options(io::CommandLine& cl) {
               "drop a remote agent whose control is this late (agents here are dropped only when their process "
               "is gone: a slow or paused agent costs time, never correctness)",
               io::seconds_text(world_defaults.agent_timeout))
-      .option("stagger-ms", "MS", "pause between agent starts", "10")
-      // All at once: a Fast DDS client's first announcement is answered only
-      // after one discovery-server sync period (5 s), so each wave cost 5 s
-      // more (docs/lockstep-ladder.md, row 23).
+      .option("stagger-ms", "MS", "pause between agent starts", std::to_string(plan_defaults.stagger_ms))
       .option("wave", "K", "start agents K at a time, each wave once the previous one has joined (0: all at once)",
-              "0")
+              std::to_string(plan_defaults.wave))
       .option("snapshot-every", "K", "write every agent's state every K steps",
               std::to_string(world_defaults.snapshot_every))
       .option("cells", "SIDE,MARGIN,SLACK[,REGION]",

@@ -25,7 +25,12 @@ struct RunPlan {
   int late = 0;                        // --join's K
   int domain = 0;
   std::optional<transport::DomainLease> lease;  // held until every child has exited
-  int stagger_ms = 10, wave = 0, join_timeout_s = 0;
+  int stagger_ms = 10;
+  // All at once: a Fast DDS client's first announcement is answered only
+  // after one discovery-server sync period (5 s), so each wave cost 5 s more
+  // (docs/lockstep-ladder.md, row 23).
+  int wave = 0;
+  int join_timeout_s = 0;
   std::vector<std::string> world_args;     // flocktrack-world's whole argv
   std::string cells;                       // the agents' discovery cells (--cells), as passed to each
   std::vector<std::string> agent_options;  // what every flocktrack-agent gets besides vendor, domain and stats
