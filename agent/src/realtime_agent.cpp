@@ -3,8 +3,10 @@
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <optional>
 #include <random>
 #include <set>
 
@@ -103,6 +105,10 @@ class RealtimeSession {
     }
     spdlog::info("agent {}: joined as id {} (real-time, {} law, {} agents, {} Hz, time scale {})", getpid(), id_,
                  config_.law, config_.agents, rt_.control_hz, rt_.time_scale);
+    // Only our own Assignment was of use, and 120 open readers drew the
+    // world's writer into a repair exchange that crowded out the controls: a
+    // drop is told by the roster from now on (take_all).
+    assignment_reader_.reset();
     body_reader_ = p_.create_reader<Body>({}, transport::body_subtopic(id_));
     CellScheme cells = options_.cells;
     cells.dimensions = scenario_.dimensions;
@@ -136,11 +142,17 @@ class RealtimeSession {
       last_awake_ = now;
       if (have_body_ && now - world_seen_ > options_.world_timeout)
         return fail("no sign of the world for " + std::to_string(options_.world_timeout.count()) + " ms: it is gone");
-      // No body for long (or none yet, 2 s after joining) while the world
-      // heartbeats: a match that never completed (seen with Fast DDS under
-      // --delay, where some agents never got a first body).
-      if (now - body_at_ > std::chrono::seconds(2) && now >= next_renewal_) {
-        spdlog::info("agent {}: no body for 2 s, renewing the body reader", id_);
+      // No body for long while the world heartbeats: a match that never
+      // completed (seen with Fast DDS under --delay, where some agents never
+      // got a first body). Counted from the roster, which the world sends
+      // when the flock is complete and its clock starts: before that no body
+      // is missing, and renewals while 120 agents join were discovery load
+      // when the machine had least to spare. Without a roster for 30 s the
+      // roster's own reader may be the match that failed: renew then too.
+      const auto quiet_since = flock_complete_at_ ? std::max(body_at_, *flock_complete_at_) : body_at_;
+      const auto quiet_limit = flock_complete_at_ ? std::chrono::seconds(2) : std::chrono::seconds(30);
+      if (now - quiet_since > quiet_limit && now >= next_renewal_) {
+        spdlog::warn("agent {}: no body for {} s, renewing the body reader", id_, quiet_limit.count());
         ++body_reader_renewals_;
         body_reader_ = p_.create_reader<Body>({}, transport::body_subtopic(id_));
         next_renewal_ = now + std::chrono::seconds(4);
@@ -154,7 +166,7 @@ class RealtimeSession {
   void publish_state(Clock::time_point now) {
     body_at_ = now;
     self_ = {id_, to_vec(body_.q), to_vec(body_.p)};
-    exchange_->follow(self_.q - to_vec(body_.target_q));  // cells in the target's frame, as in lock-step
+    exchange_->follow(self_.q - to_vec(body_.cell_origin));  // cells in the flock's frame, as in lock-step
     NeighbourState state{id_, body_.step, body_.q, body_.p};
     if (law_ == Law::Consensus) {
       // z_i and d_i as in lock-step, but d_i is the count of states we used
@@ -261,25 +273,25 @@ class RealtimeSession {
     }
     if (ended_ || stop_.load()) return Wait::Ended;
 
-    take_from(*assignment_reader_, world_, assignments_, senders_);
-    for (const transport::Assignment& a : assignments_) {
-      if (a.token != token_) continue;
-      if (id_ >= 0 && a.id != id_)
-        return fail("the world dropped this agent at its step " + std::to_string(body_.step) + "; exiting");
-      id_ = a.id;
+    if (assignment_reader_) {
+      take_from(*assignment_reader_, world_, assignments_, senders_);
+      for (const transport::Assignment& a : assignments_)
+        if (a.token == token_) id_ = a.id;
     }
     if (body_reader_) {
       take_from(*body_reader_, world_, bodies_, senders_);  // only the world moves us
       for (const Body& b : bodies_) {
         if (b.id != id_ || (have_body_ && b.step <= body_.step)) continue;  // late or repeated
-        if (!plausible(b.q) || !plausible(b.p)) return fail("the world sent an implausible body");
+        if (!plausible(b.q) || !plausible(b.p) || !plausible(b.cell_origin)) return fail("the world sent an implausible body");
         world_seen_ = Clock::now();
         body_ = b;
         have_body_ = new_body_ = true;
       }
     }
     if (exchange_) {
-      exchange_->update_roster();
+      if (exchange_->update_roster() && !flock_complete_at_) flock_complete_at_ = Clock::now();
+      if (exchange_->revoked(id_, p_.key()))
+        return fail("the world dropped this agent at its step " + std::to_string(body_.step) + "; exiting");
       incoming_.clear();
       refused_.clear();
       exchange_->take(incoming_, refused_);
@@ -358,6 +370,7 @@ class RealtimeSession {
   Clock::time_point body_at_ = Clock::now();
   std::optional<Clock::time_point> control_due_;
   Clock::time_point next_renewal_ = Clock::now();
+  std::optional<Clock::time_point> flock_complete_at_;  // when the first roster came
   AgentState self_;
   std::vector<AgentState> neighbours_, everyone_states_;
 

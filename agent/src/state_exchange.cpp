@@ -36,6 +36,10 @@ bool StateExchange::update_roster() {
   return owners_.has_value();
 }
 
+bool StateExchange::revoked(int id, const ParticipantKey& self) const {
+  return owners_ && owners_->check(id, self) != Ownership::Owner;
+}
+
 void StateExchange::follow(const Vec& q) {
   if (everyone_) {
     if (!writer_) {

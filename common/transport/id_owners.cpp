@@ -37,11 +37,16 @@ Ownership IdOwners::check(int id, const ParticipantKey& sender) const {
   return owner == sender ? Ownership::Owner : Ownership::Impostor;
 }
 
-Roster IdOwners::to_roster(std::uint64_t run_id) const {
+Roster IdOwners::to_roster(std::uint64_t run_id, std::span<const int> revoked) const {
   Roster r;
   r.run_id = run_id;
   r.participants.reserve(owners_.size() * kParticipantKeyBytes);
   for (const ParticipantKey& k : owners_) r.participants.insert(r.participants.end(), k.begin(), k.end());
+  for (const int id : revoked) {
+    if (id < 0 || id >= size()) continue;
+    std::fill_n(r.participants.begin() + static_cast<std::ptrdiff_t>(id * kParticipantKeyBytes), kParticipantKeyBytes,
+                std::uint8_t{0});
+  }
   return r;
 }
 

@@ -6,6 +6,7 @@ add_executable(runtime_unit_tests
   inprocess_run.cpp
   run_outputs.cpp
   lockstep_inprocess_test.cpp
+  realtime_inprocess_test.cpp
 )
 target_include_directories(runtime_unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../io)
 target_link_libraries(runtime_unit_tests PRIVATE flocktrack::world flocktrack::agent flocktrack::inprocess

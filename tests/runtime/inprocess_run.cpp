@@ -27,11 +27,18 @@ InProcessRun::~InProcessRun() {
   watchdog_.join();
 }
 
+void InProcessRun::use_realtime(world::RealtimeWorldOptions world, agent::RealtimeAgentOptions agent) {
+  realtime_world_ = world;
+  realtime_agent_ = std::move(agent);
+}
+
 void InProcessRun::start_world() {
   world_participant_ = std::make_unique<inprocess::InProcessParticipant>(bus_, "world");
   world_thread_ = std::thread([this] {
     try {
-      world_exit_ = world::WorldNode(*world_participant_, scenario_, world_options_).run(world_stop_);
+      world_exit_ = realtime_world_ ? world::run_realtime_world(*world_participant_, scenario_, world_options_,
+                                                                *realtime_world_, world_stop_)
+                                    : world::WorldNode(*world_participant_, scenario_, world_options_).run(world_stop_);
     } catch (const std::exception& e) {
       record_error(std::string("world: ") + e.what());
     }
@@ -46,7 +53,8 @@ int InProcessRun::start_agent() {
   Node& n = *node;
   n.thread = std::thread([this, &n, index] {
     try {
-      n.exit = agent::AgentNode(*n.participant, agent_options_).run(n.stop);
+      n.exit = realtime_agent_ ? agent::run_realtime_agent(*n.participant, agent_options_, *realtime_agent_, n.stop)
+                               : agent::AgentNode(*n.participant, agent_options_).run(n.stop);
     } catch (const std::exception& e) {
       record_error("agent-" + std::to_string(index) + ": " + e.what());
     }

@@ -10,14 +10,17 @@
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include "flocktrack/agent/agent_node.hpp"
+#include "flocktrack/agent/realtime_agent.hpp"
 #include "flocktrack/common/run_model.hpp"
 #include "flocktrack/inprocess/bus.hpp"
 #include "flocktrack/transport/participant.hpp"
+#include "flocktrack/world/realtime_world.hpp"
 #include "flocktrack/world/world_node.hpp"
 
 namespace flocktrack::runtime_test {
@@ -32,6 +35,10 @@ class InProcessRun {
   InProcessRun& operator=(const InProcessRun&) = delete;
 
   inprocess::Bus& bus() { return bus_; }
+
+  // Real-time mode for the world and every agent started after this call
+  // (lock-step otherwise).
+  void use_realtime(world::RealtimeWorldOptions world, agent::RealtimeAgentOptions agent);
 
   void start_world();
   // A new participant "agent-<index>" (index: 0, 1, ... in creation order)
@@ -73,6 +80,8 @@ class InProcessRun {
   const RunModel scenario_;
   world::WorldOptions world_options_;
   agent::AgentOptions agent_options_;
+  std::optional<world::RealtimeWorldOptions> realtime_world_;
+  std::optional<agent::RealtimeAgentOptions> realtime_agent_;
   inprocess::Bus bus_;
 
   std::unique_ptr<transport::Participant> world_participant_;

@@ -32,9 +32,13 @@ void WorldOutput::handle(const std::string& text, const std::function<void(int)>
   // A step that waits long is said where the user looks, not only in
   // world.log: a run that stands still must not look like a silent hang.
   long seconds = 0;
-  if (word == "waiting" && line >> seconds)
-    std::cerr << (isatty(STDERR_FILENO) != 0 ? "\r" : "") << "flocktrack run: step " << a << " waits for " << b
-              << " agent(s) after " << seconds << " s (world.log in the logs folder names them)\n";
+  // On a terminal the message replaces the progress bar's line whole (\r, then
+  // erase to its end), so no tail of the bar is left beside it.
+  if (word == "waiting" && line >> seconds) {
+    const bool terminal = isatty(STDERR_FILENO) != 0;
+    std::cerr << (terminal ? "\r" : "") << "flocktrack run: step " << a << " waits for " << b << " agent(s) after "
+              << seconds << " s (world.log in the logs folder names them)" << (terminal ? "\033[K\n" : "\n");
+  }
 }
 
 std::optional<int> WorldOutput::id_of(pid_t pid) const {

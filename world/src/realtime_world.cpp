@@ -12,6 +12,7 @@
 #include <stdexcept>
 
 #include "flocktrack/common/age_histogram.hpp"
+#include "flocktrack/common/control_law.hpp"
 #include "flocktrack/common/initial_state.hpp"
 #include "flocktrack/io/append_file.hpp"
 #include "flocktrack/io/run_recorder.hpp"
@@ -122,11 +123,11 @@ class RealtimeSession {
       p_.wait_for_data(milliseconds(100));
       take_joins();
     }
-    roster_writer_->write(owners_.to_roster(run_id_));
+    write_roster();
     spdlog::info(
         "world: all {} agents joined in {:.2f} s (real-time: {} Hz controls, a body every {} steps, "
-        "time scale {})",
-        n_, seconds_since(run_start_), rt_.control_hz, body_every_, rt_.time_scale);
+        "time scale {}; the control reader has matched {} writers)",
+        n_, seconds_since(run_start_), rt_.control_hz, body_every_, rt_.time_scale, control_reader_->matched_writers());
     return Ok;
   }
 
@@ -161,7 +162,7 @@ class RealtimeSession {
       return;
     }
     owners_.assign(id, sender);
-    if (sim_) roster_writer_->write(owners_.to_roster(run_id_));  // a late joiner: the flock must know it
+    if (sim_) write_roster();  // a late joiner: the flock must know it
     assignment_writer_->write({j.token, id});
     spdlog::info("world: agent pid {} on {} is id {} ({}/{})", j.pid, j.host, id, id + 1, n_);
     print_line("joined " + std::to_string(id + 1) + " " + std::to_string(n_) + " " + std::to_string(id) + " " +
@@ -292,6 +293,9 @@ class RealtimeSession {
     for (std::size_t i = 0; i < agents.size(); ++i)
       truth[agents[i].id] = static_cast<int>(nb.of(static_cast<int>(i)).size());
     while (truth_.size() > 256) truth_.erase(truth_.begin());
+    // Discovery cells in the flock's own frame, as in lock-step: in the
+    // target's frame a converging flock changes cells about ten times as often.
+    const transport::Vec3 cell_origin = to_vec3(flock_centre_of_mass(agents).q);
     for (const AgentState& a : agents) {
       Body b;
       b.id = a.id;
@@ -303,6 +307,7 @@ class RealtimeSession {
       b.target_p = to_vec3(target.p);
       b.expected_neighbours = 0;  // real-time: a sensor does not know how many neighbours it has
       b.alive = static_cast<std::int32_t>(agents.size());
+      b.cell_origin = cell_origin;
       slots_[a.id].body_writer->write(b);
     }
     const double tick_recall = tick_recall_n_ ? tick_recall_sum_ / tick_recall_n_ : std::nan("");
@@ -384,9 +389,17 @@ class RealtimeSession {
       slot.dropped = true;
       slot.body_writer.reset();
       assignment_writer_->write({slot.token, -1});
+      write_roster();
     }
     return Ok;
   }
+
+  // Who holds which id, the dropped revoked: an agent closes its Assignment
+  // reader once it has its id (as in lock-step; kept open, 120 of them drew
+  // the world's Assignment writer into a HEARTBEAT/ACKNACK/repair exchange of
+  // ~17,000 datagrams/s that crowded the controls out of the world's socket),
+  // and learns from the roster that it was dropped.
+  void write_roster() { roster_writer_->write(owners_.to_roster(run_id_, dropped_)); }
 
   // ---- all phases (as in lock-step) -----------------------------------------------------
 
@@ -459,9 +472,11 @@ class RealtimeSession {
     extras.number("steps_per_s", step_index() / stepping_s);
     load_->write_summary(extras);
     recorder_->finish(sim_->agents(), completed, reason_, seconds_since(run_start_));
-    spdlog::info("world: real-time run {} {} steps in {:.2f} s, recall {:.3f}, controls missed {}, dropped {}",
-                 completed ? "completed" : "stopped after", step_index(), stepping_s,
-                 recall_n_ ? recall_sum_ / recall_n_ : 0.0, controls_missed_, dropped_.size());
+    spdlog::info(
+        "world: real-time run {} {} steps in {:.2f} s, recall {:.3f}, controls received {}, missed {}, dropped {} "
+        "(the control reader has matched {} writers)",
+        completed ? "completed" : "stopped after", step_index(), stepping_s, recall_n_ ? recall_sum_ / recall_n_ : 0.0,
+        controls_received_, controls_missed_, dropped_.size(), control_reader_->matched_writers());
     return completed ? 0 : 1;
   }
 

@@ -45,6 +45,9 @@ class StateExchange {
   // Takes the newest roster the world sent; true once one has come. Throws
   // std::runtime_error for a roster of the world's that does not parse.
   bool update_roster();
+  // True once the newest roster gives `id` to another participant than
+  // `self`, or to none: the world took the id back (it dropped the agent).
+  bool revoked(int id, const transport::ParticipantKey& self) const;
   // Rosters of this run from a participant other than the world (forged).
   std::uint64_t foreign_rosters() const { return foreign_rosters_; }
 

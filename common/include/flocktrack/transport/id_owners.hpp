@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <map>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -31,7 +32,9 @@ class IdOwners {
   // Ids 0 .. size() - 1 have a place (some may not be given).
   int size() const { return static_cast<int>(owners_.size()); }
 
-  Roster to_roster(std::uint64_t run_id) const;
+  // `revoked` ids (agents the world dropped) go out as not given: their
+  // agents learn from the roster that the world took the id back.
+  Roster to_roster(std::uint64_t run_id, std::span<const int> revoked = {}) const;
   // Throws std::invalid_argument unless participants is a whole number of
   // keys, at most max_ids of them (a world cannot give more ids than agents).
   static IdOwners from_roster(const Roster& roster, int max_ids);

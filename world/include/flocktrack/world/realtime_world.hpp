@@ -4,7 +4,8 @@
 //            a world that falls behind integrates at once (and says by how
 //            much in `world_lag_ms_*`);
 //   bodies   every body_every = 1 / (control_hz·dt) steps, each agent's body
-//            and the target go out (best-effort, as in lock-step);
+//            and the target go out (best-effort, as in lock-step), with
+//            the flock's CoM as the origin of the agents' discovery cells;
 //   controls each agent's newest control is held (zero-order hold) until a
 //            newer one arrives; an agent without one yet gets u = 0;
 //   joins    with late_joins > 0, up to that many agents may join the running
