@@ -80,6 +80,9 @@ void reap(pid_t pid, int grace_ms) {
 constexpr int kServerSocketBufferBytes = 4 << 20;
 
 // UDPv4 only (no SHM), allow-listed to `address`; user traffic on port+1.
+// No writer liveliness protocol, as on the clients (Tuning::wlp): with it the
+// server sent every client ~10 ACKNACKs a second for a liveliness writer the
+// client does not have (1,200 datagrams/s at 120 agents, 13 % of a join's).
 std::string server_xml(const std::string& address, std::uint16_t port) {
   const std::string a = address, p = std::to_string(port), u = std::to_string(port + 1);
   const std::string buffer = std::to_string(kServerSocketBufferBytes);
@@ -104,6 +107,7 @@ std::string server_xml(const std::string& address, std::uint16_t port) {
         </defaultUnicastLocatorList>
         <builtin>
           <discovery_config><discoveryProtocol>SERVER</discoveryProtocol></discovery_config>
+          <use_WriterLivelinessProtocol>false</use_WriterLivelinessProtocol>
           <metatrafficUnicastLocatorList>
             <locator><udpv4><address>)" + a + R"(</address><port>)" + p + R"(</port></udpv4></locator>
           </metatrafficUnicastLocatorList>
