@@ -282,7 +282,8 @@ class RealtimeSession {
       take_from(*body_reader_, world_, bodies_, senders_);  // only the world moves us
       for (const Body& b : bodies_) {
         if (b.id != id_ || (have_body_ && b.step <= body_.step)) continue;  // late or repeated
-        if (!plausible(b.q) || !plausible(b.p) || !plausible(b.cell_origin)) return fail("the world sent an implausible body");
+        if (!plausible(b.q) || !plausible(b.p) || !plausible(b.cell_origin))
+          return fail("the world sent an implausible body");
         world_seen_ = Clock::now();
         body_ = b;
         have_body_ = new_body_ = true;

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <stdexcept>
+#include <vector>
 
 namespace ft = flocktrack::transport;
 
@@ -57,6 +58,22 @@ TEST(IdOwners, TheRosterCarriesTheTableBothWays) {
   EXPECT_EQ(back.check(1, key(10)), ft::Ownership::Unknown);
   EXPECT_EQ(back.check(2, key(30)), ft::Ownership::Owner);
   EXPECT_EQ(back.check(2, key(10)), ft::Ownership::Impostor);
+}
+
+// A dropped agent's id goes out as not given: that agent then reads from
+// the roster that it no longer holds its id; the others keep theirs.
+TEST(IdOwners, RevokedIdsGoOutAsNotGiven) {
+  ft::IdOwners owners;
+  owners.assign(0, key(10));
+  owners.assign(1, key(20));
+  owners.assign(2, key(30));
+  const std::vector<int> revoked{1, 7, -1};  // 7 and -1 hold no place: ignored
+  const ft::IdOwners back = ft::IdOwners::from_roster(owners.to_roster(5, revoked), 3);
+  EXPECT_EQ(back.size(), 3);
+  EXPECT_EQ(back.check(0, key(10)), ft::Ownership::Owner);
+  EXPECT_EQ(back.check(1, key(20)), ft::Ownership::Unknown);
+  EXPECT_EQ(back.check(2, key(30)), ft::Ownership::Owner);
+  EXPECT_EQ(owners.check(1, key(20)), ft::Ownership::Owner) << "the world's own table is unchanged";
 }
 
 TEST(IdOwners, RefusesARosterOfPartKeysOrMoreIdsThanTheFlock) {
