@@ -2,8 +2,8 @@
 # Real-time mode with the launcher's --pause: K agents SIGSTOPped at
 # simulated time T for D wall seconds, longer than --agent-timeout. The rule
 # (docs/realtime.md): their last control is held until --agent-timeout
-# passes without a new one, then they are dropped and their Assignment
-# revoked; on SIGCONT each reads the revocation and exits 1 saying so.
+# passes without a new one, then they are dropped and the world's roster
+# gives their ids to no one; on SIGCONT each reads that and exits 1 saying so.
 # usage: realtime_paused.sh DOMAIN DDS [AGENTS] [STEPS] [K] [T] [D] [AGENT_TIMEOUT]
 source "$(dirname "$0")/faults_lib.sh"
 DOMAIN=$1 DDS=$2 AGENTS=${3:-20} STEPS=${4:-600} K=${5:-2} T=${6:-0.3} D=${7:-4} AGENT_TIMEOUT=${8:-2}

@@ -56,7 +56,6 @@ constexpr milliseconds kLivenessEvery{250};
 constexpr double kMaxControl = 1e6;  // |u| component beyond this cannot come from an honest agent
 
 struct Slot {
-  std::uint64_t token = 0;
   int pid = 0;
   std::string host;
   std::optional<LocalProcess> local;
@@ -149,7 +148,6 @@ class RealtimeSession {
     const int id = static_cast<int>(slots_.size());
     tokens_[j.token] = id;
     Slot slot;
-    slot.token = j.token;
     slot.pid = j.pid;
     slot.host = j.host;
     slot.local = find_local_agent(j.pid, j.host);
@@ -388,13 +386,12 @@ class RealtimeSession {
       sim_->remove_agent(a.id);
       slot.dropped = true;
       slot.body_writer.reset();
-      assignment_writer_->write({slot.token, -1});
       write_roster();
     }
     return Ok;
   }
 
-  // Who holds which id, the dropped revoked: an agent closes its Assignment
+  // Who holds which id, the dropped as not given: an agent closes its Assignment
   // reader once it has its id (as in lock-step; kept open, 120 of them drew
   // the world's Assignment writer into a HEARTBEAT/ACKNACK/repair exchange of
   // ~17,000 datagrams/s that crowded the controls out of the world's socket),

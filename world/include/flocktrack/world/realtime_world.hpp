@@ -12,8 +12,8 @@
 //            flock (`flocktrack run --join K@T`); each gets the next id and
 //            starts at the flock's rear (rear_join_state);
 //   drops    an agent whose process is gone, or (local or not) without a new
-//            control for --agent-timeout, is dropped and its Assignment
-//            revoked: a paused agent's control is held until then.
+//            control for --agent-timeout, is dropped and its id written as
+//            not given in the roster: a paused agent's control is held until then.
 // Recorded: neighbour recall (in-range states used / true in-range count at
 // the body's step, from the counts in the control: an upper bound of the
 // set recall), control age ((k − body step)·dt when applied at step k),
