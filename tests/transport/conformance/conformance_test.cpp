@@ -15,8 +15,13 @@
 // Every endpoint is on a subtopic named after this process (ft_state_p<pid>,
 // ...), so tests of other builds on the same domain are never matched.
 #include <gtest/gtest.h>
+#include <sys/socket.h>
+#include <sys/stat.h>
 
 #include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <set>
 #include <chrono>
 #include <cstdlib>
 #include <functional>
@@ -92,6 +97,39 @@ void write_all(ft::Writer<T>& w, const std::vector<KeySeq>& samples) {
   for (const auto& [key, seq] : samples) w.write(sample<T>(key, seq));
 }
 
+// The descriptors of this process's open sockets.
+std::set<int> open_sockets() {
+  std::set<int> fds;
+  for (const auto& entry : std::filesystem::directory_iterator("/proc/self/fd")) {
+    struct stat st {};
+    const int fd = std::stoi(entry.path().filename().string());
+    if (::fstat(fd, &st) == 0 && S_ISSOCK(st.st_mode)) fds.insert(fd);
+  }
+  return fds;
+}
+
+int int_sysctl(const std::string& path) {
+  std::ifstream in(path);
+  int v = 0;
+  in >> v;
+  return v;
+}
+
+// What the kernel makes of SO_SNDBUF / SO_RCVBUF = asked: capped at the
+// sysctl maximum, then doubled for its bookkeeping.
+int kernel_buffer(int asked, const std::string& max_sysctl) { return 2 * std::min(asked, int_sysctl(max_sysctl)); }
+
+// The largest SO_SNDBUF (or SO_RCVBUF) among `fds`.
+int largest_buffer(const std::set<int>& fds, int option) {
+  int largest = 0;
+  for (int fd : fds) {
+    int v = 0;
+    socklen_t len = sizeof v;
+    if (::getsockopt(fd, SOL_SOCKET, option, &v, &len) == 0) largest = std::max(largest, v);
+  }
+  return largest;
+}
+
 class Conformance : public ::testing::TestWithParam<std::string> {
  protected:
   bool dds() const { return GetParam() != kInProcess; }
@@ -102,8 +140,8 @@ class Conformance : public ::testing::TestWithParam<std::string> {
     return GetParam() == "fastdds" && tuning != nullptr && std::string(tuning).find("recreate=1") != std::string::npos;
   }
 
-  std::unique_ptr<ft::Participant> make(const std::string& name) {
-    ft::ParticipantConfig config;  // defaults: loopback only, no multicast
+  std::unique_ptr<ft::Participant> make(const std::string& name, ft::ParticipantConfig config = {}) {
+    // config defaults: loopback only, no multicast
     config.name = "conformance-" + name;
     if (!dds()) return fi::create_inprocess_participant(bus_, config);
     config.domain_id = dds_domain(GetParam());
@@ -541,6 +579,29 @@ TEST_P(Conformance, FiftyInstancesOfEveryKeyedTopicAreKept) {
     auto late = reader<T>(*b);
     EXPECT_EQ(sorted(key_seqs(take(*b, *late, 50))), written) << name_of<T>();
   });
+}
+
+TEST_P(Conformance, TheSocketBuffersAskedForAreWhatTheSocketsGet) {
+  if (!dds()) GTEST_SKIP() << "the in-process bus has no sockets";
+  // 3 MiB, or what the sysctl maxima allow: either way far above the OS
+  // default (208 KiB), so a backend that ignores the fields is caught
+  // wherever the maxima are above the default.
+  const int asked = 3 << 20;
+  const int want_send = kernel_buffer(asked, "/proc/sys/net/core/wmem_max");
+  const int want_receive = kernel_buffer(asked, "/proc/sys/net/core/rmem_max");
+  if (want_send <= int_sysctl("/proc/sys/net/core/wmem_default") * 2)
+    GTEST_SKIP() << "net.core.wmem_max is not above the default here";
+  const std::set<int> before = open_sockets();
+  ft::ParticipantConfig config;
+  config.send_buffer_bytes = asked;
+  config.receive_buffer_bytes = asked;
+  auto a = make("a", config);
+  std::set<int> opened;
+  for (int fd : open_sockets())
+    if (!before.contains(fd)) opened.insert(fd);
+  ASSERT_FALSE(opened.empty());
+  EXPECT_EQ(largest_buffer(opened, SO_SNDBUF), want_send);
+  EXPECT_EQ(largest_buffer(opened, SO_RCVBUF), want_receive);
 }
 
 TEST_P(Conformance, BestEffortTopicsLoseWhatTheLossModelSaysAndReliableOnesNothing) {

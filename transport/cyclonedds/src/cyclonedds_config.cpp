@@ -99,9 +99,13 @@ std::string cyclonedds_config_xml(const ParticipantConfig& config) {
   // One receive thread instead of one per socket: fewer threads and wake-ups
   // for 120 processes on 2 cores.
   x << "<MultipleReceiveThreads>false</MultipleReceiveThreads>";
-  // Discovery at n = 120 arrives as a burst; the kernel caps at
-  // net.core.rmem_max (4 MiB here), Cyclone takes what it gets above 'min'.
-  x << "<SocketReceiveBufferSize min=\"default\" max=\"4MiB\"/>";
+  // Discovery at n = 120 arrives as a burst: 4 MiB unless the participant
+  // asks for a size; the kernel caps at net.core.rmem_max (4 MiB here),
+  // Cyclone takes what it gets above 'min'.
+  const int receive_bytes = config.receive_buffer_bytes > 0 ? config.receive_buffer_bytes : 4 << 20;
+  x << "<SocketReceiveBufferSize min=\"default\" max=\"" << receive_bytes << "B\"/>";
+  if (config.send_buffer_bytes > 0)
+    x << "<SocketSendBufferSize min=\"default\" max=\"" << config.send_buffer_bytes << "B\"/>";
   x << "</Internal>";
 
   // iceoryx shared memory needs RouDi, which Debian does not ship.
