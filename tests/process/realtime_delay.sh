@@ -44,8 +44,10 @@ fi
 queued=$(json "$S" "int(d['delay_queued'])")
 [ "$queued" -gt 0 ] && [ "$(json "$S" "d['delay_released'] > 0.9 * d['delay_queued']")" = True ] ||
   fail "the holding process queued $queued, released $(json "$S" "d['delay_released']")"
-nfq=$(awk '$3 == "NFQUEUE" {print $1}' "$run/logs/iptables.txt")
-[ -n "$nfq" ] && [ "$nfq" -gt 0 ] || fail "the NFQUEUE rule matched nothing: $(cat "$run/logs/iptables.txt")"
+# On INPUT: held on OUTPUT, a datagram stays charged to its sender's socket
+# and a busy sender (the world at n = 120) blocks on a full send buffer.
+nfq=$(awk '$1 == "Chain" {chain = $2} $3 == "NFQUEUE" && chain == "INPUT" {print $1}' "$run/logs/iptables.txt")
+[ -n "$nfq" ] && [ "$nfq" -gt 0 ] || fail "no NFQUEUE rule on INPUT matched: $(cat "$run/logs/iptables.txt")"
 echo "PASS: $DDS $MODE, $AGENTS agents x $STEPS steps, delay $MS ± $JITTER ms: $queued datagrams held" \
   "(max $(json "$S" "d['delay_max_held']") at once), control age p05/p50/p95" \
   "$(json "$S" "d.get('control_age_ms_p05')")/$(json "$S" "d.get('control_age_ms_p50')")/$(json "$S" "d.get('control_age_ms_p95')") ms" \

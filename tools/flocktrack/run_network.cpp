@@ -36,10 +36,13 @@ void add_loss_rule(double probability, const fs::path& log) {
                              log.string());
 }
 
-// --delay: every UDP datagram leaving on lo goes to the holding process
-// (delay_queue.hpp), already bound to the queue.
+// --delay: every UDP datagram arriving on lo goes to the holding process
+// (delay_queue.hpp), already bound to the queue. On INPUT, not OUTPUT: lo has
+// already taken the datagram off its sender's account there, as a network in
+// between would. Held on OUTPUT, it stayed charged to the sending socket, and
+// at n = 120 the world's sends blocked on a full send buffer for seconds.
 void add_delay_rule(int queue_num, const fs::path& log) {
-  if (run_tool({"iptables", "-A", "OUTPUT", "-o", "lo", "-p", "udp", "-j", "NFQUEUE", "--queue-num",
+  if (run_tool({"iptables", "-A", "INPUT", "-i", "lo", "-p", "udp", "-j", "NFQUEUE", "--queue-num",
                 std::to_string(queue_num)},
                log) != 0)
     throw std::runtime_error("--delay: iptables could not add the NFQUEUE rule; see " + log.string());

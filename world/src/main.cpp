@@ -163,11 +163,6 @@ std::unique_ptr<transport::Participant> open_participant(const io::CommandLine& 
   // Every agent's control and acknowledgements reach the world in the same
   // instant: with the default buffer it dropped thousands of datagrams per run.
   config.receive_buffer_bytes = 4 << 20;
-  // The world sends a body to every agent: under `--delay` (400 wall ms at
-  // n = 120, time scale 0.05) the OS default 208 KiB filled, its sends blocked
-  // and it fell 27-64 s behind its clock (docs/realtime.md). The kernel caps
-  // the request at net.core.wmem_max.
-  config.send_buffer_bytes = 4 << 20;
   if (auto keys = cl.get_optional("secure")) setenv("FLOCKTRACK_DDS_SECURITY", keys->c_str(), 1);
   return transport::create_participant(dds, config);
 }

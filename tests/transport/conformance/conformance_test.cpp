@@ -115,11 +115,11 @@ int int_sysctl(const std::string& path) {
   return v;
 }
 
-// What the kernel makes of SO_SNDBUF / SO_RCVBUF = asked: capped at the
-// sysctl maximum, then doubled for its bookkeeping.
+// What the kernel makes of SO_RCVBUF = asked: capped at the sysctl maximum,
+// then doubled for its bookkeeping.
 int kernel_buffer(int asked, const std::string& max_sysctl) { return 2 * std::min(asked, int_sysctl(max_sysctl)); }
 
-// The largest SO_SNDBUF (or SO_RCVBUF) among `fds`.
+// The largest buffer `option` (SO_RCVBUF, SO_SNDBUF) among `fds`.
 int largest_buffer(const std::set<int>& fds, int option) {
   int largest = 0;
   for (int fd : fds) {
@@ -581,27 +581,23 @@ TEST_P(Conformance, FiftyInstancesOfEveryKeyedTopicAreKept) {
   });
 }
 
-TEST_P(Conformance, TheSocketBuffersAskedForAreWhatTheSocketsGet) {
+TEST_P(Conformance, TheReceiveBufferAskedForIsWhatTheSocketsGet) {
   if (!dds()) GTEST_SKIP() << "the in-process bus has no sockets";
-  // 3 MiB, or what the sysctl maxima allow: either way far above the OS
-  // default (208 KiB), so a backend that ignores the fields is caught
-  // wherever the maxima are above the default.
+  // 3 MiB, or what net.core.rmem_max allows: either way above the OS default
+  // (208 KiB) where the maximum is, so a backend that ignores the field is caught.
   const int asked = 3 << 20;
-  const int want_send = kernel_buffer(asked, "/proc/sys/net/core/wmem_max");
-  const int want_receive = kernel_buffer(asked, "/proc/sys/net/core/rmem_max");
-  if (want_send <= int_sysctl("/proc/sys/net/core/wmem_default") * 2)
-    GTEST_SKIP() << "net.core.wmem_max is not above the default here";
+  const int want = kernel_buffer(asked, "/proc/sys/net/core/rmem_max");
+  if (want <= int_sysctl("/proc/sys/net/core/rmem_default") * 2)
+    GTEST_SKIP() << "net.core.rmem_max is not above the default here";
   const std::set<int> before = open_sockets();
   ft::ParticipantConfig config;
-  config.send_buffer_bytes = asked;
   config.receive_buffer_bytes = asked;
   auto a = make("a", config);
   std::set<int> opened;
   for (int fd : open_sockets())
     if (!before.contains(fd)) opened.insert(fd);
   ASSERT_FALSE(opened.empty());
-  EXPECT_EQ(largest_buffer(opened, SO_SNDBUF), want_send);
-  EXPECT_EQ(largest_buffer(opened, SO_RCVBUF), want_receive);
+  EXPECT_EQ(largest_buffer(opened, SO_RCVBUF), want);
 }
 
 TEST_P(Conformance, BestEffortTopicsLoseWhatTheLossModelSaysAndReliableOnesNothing) {

@@ -104,8 +104,6 @@ std::string cyclonedds_config_xml(const ParticipantConfig& config) {
   // Cyclone takes what it gets above 'min'.
   const int receive_bytes = config.receive_buffer_bytes > 0 ? config.receive_buffer_bytes : 4 << 20;
   x << "<SocketReceiveBufferSize min=\"default\" max=\"" << receive_bytes << "B\"/>";
-  if (config.send_buffer_bytes > 0)
-    x << "<SocketSendBufferSize min=\"default\" max=\"" << config.send_buffer_bytes << "B\"/>";
   x << "</Internal>";
 
   // iceoryx shared memory needs RouDi, which Debian does not ship.

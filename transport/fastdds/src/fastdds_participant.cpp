@@ -434,7 +434,6 @@ dds::DomainParticipantQos participant_qos(const ParticipantConfig& config, const
   auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
   if (!iface.empty()) udp->interfaceWhiteList.push_back(iface);
   if (config.receive_buffer_bytes > 0) udp->receiveBufferSize = static_cast<uint32_t>(config.receive_buffer_bytes);
-  if (config.send_buffer_bytes > 0) udp->sendBufferSize = static_cast<uint32_t>(config.send_buffer_bytes);
   if (tuning.rcvbuf > 0) udp->receiveBufferSize = static_cast<uint32_t>(tuning.rcvbuf);
   if (tuning.sndbuf > 0) udp->sendBufferSize = static_cast<uint32_t>(tuning.sndbuf);
   pq.transport().use_builtin_transports = false;

@@ -125,12 +125,6 @@ struct ParticipantConfig {
   // hub that every agent answers at once (the world) needs more than the
   // default 208 KiB; the kernel caps it at net.core.rmem_max.
   int receive_buffer_bytes = 0;
-  // UDP send buffer to ask for (bytes, 0 = the OS default). On loopback a sent
-  // datagram leaves the sender's account as soon as it is queued at the
-  // receiver, but one held by `--delay` (NFQUEUE) stays charged to the sending
-  // socket until its verdict: a hub must be able to hold the delay's worth of
-  // what it sends, or its sends block.
-  int send_buffer_bytes = 0;
 
   // Fills the network fields from FLOCKTRACK_DDS_INTERFACE,
   // FLOCKTRACK_DDS_PEERS (comma-separated) and FLOCKTRACK_DDS_MULTICAST (0/1),
