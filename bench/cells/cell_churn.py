@@ -3,7 +3,7 @@
 
 Replays the agents' cell bookkeeping (agent/src/cells.cpp, state_exchange.cpp)
 over every step of a `flocktrack sim --snapshot-every 1` run, in a chosen
-frame, for each scheme SIDE,MARGIN,SLACK,REGION, and prints per step:
+frame, for each scheme SIDE,MARGIN,SLACK,REGION[,HYST], and prints per step:
   writer  : state-writer cell (partition) changes, flock-wide
   reader  : reader subscription changes, flock-wide
   endpoint: endpoint announcements (writer moves, readers created, removed or
@@ -14,6 +14,8 @@ frame, for each scheme SIDE,MARGIN,SLACK,REGION, and prints per step:
   topics  : region topics an agent reads
   ratio   : states an agent hears / its true neighbours (the load budget is 2)
 and checks that no true neighbour is ever outside the heard set.
+HYST (a model only; the agents do not have it): a writer keeps its cell until
+it is more than HYST outside it, so readers must read MARGIN >= HYST farther.
 
 usage: cell_churn.py SNAPSHOTS.csv FRAME FIRST LAST SCHEME...
   FRAME: "sine" (the sine scenario's target, q_mt = [50 + 35 t, 295 - 35 sin t]),
@@ -49,7 +51,13 @@ def region_of(cell, region):
     return (cell[0] // region, cell[1] // region)
 
 
-def replay(X, side, margin, slack, region):
+def box_gap(q, cell, side):  # distance from q to the cell's box
+    a = np.array(cell) * side
+    g = np.maximum(0, np.maximum(a - q, q - (a + side)))
+    return float(np.sqrt((g * g).sum()))
+
+
+def replay(X, side, margin, slack, region, hyst=0.0):
     n = X.shape[1]
     writer = [None] * n
     covered = [None] * n
@@ -58,6 +66,8 @@ def replay(X, side, margin, slack, region):
     for k in range(X.shape[0]):
         x = X[k]
         cells = [tuple(np.floor(x[i] / side).astype(int)) for i in range(n)]
+        if hyst > 0 and k > 0:
+            cells = [writer[i] if box_gap(x[i], writer[i], side) <= hyst else cells[i] for i in range(n)]
         new_interest = list(interest)
         reader_changed = [False] * n
         for i in range(n):
@@ -126,8 +136,11 @@ def main():
     print(f"steps {first}..{last}, {n} agents, cells in the frame: {frame}")
     print("scheme          writer  reader endpoint relays topics ratio")
     for scheme in sys.argv[5:]:
-        side, margin, slack, region = (float(v) for v in scheme.split(","))
-        w, r, e, rel, top, ratio = replay(X, side, margin, slack, int(region))
+        v = [float(t) for t in scheme.split(",")] + [0.0]
+        side, margin, slack, region, hyst = v[:5]
+        if hyst > margin:
+            sys.exit(f"{scheme}: HYST {hyst} > MARGIN {margin} would miss neighbours")
+        w, r, e, rel, top, ratio = replay(X, side, margin, slack, int(region), hyst)
         print(f"{scheme:14s} {w:7.2f} {r:7.2f} {e:8.2f} {rel:6.2f} {top:6.2f} {ratio:5.2f}", flush=True)
 
 
