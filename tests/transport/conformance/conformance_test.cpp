@@ -19,16 +19,16 @@
 #include <sys/stat.h>
 
 #include <algorithm>
-#include <filesystem>
-#include <fstream>
-#include <set>
 #include <chrono>
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <functional>
 #include <iostream>
 #include <map>
 #include <memory>
 #include <optional>
+#include <set>
 #include <string>
 #include <thread>
 #include <unistd.h>
@@ -119,13 +119,13 @@ int int_sysctl(const std::string& path) {
 // then doubled for its bookkeeping.
 int kernel_buffer(int asked, const std::string& max_sysctl) { return 2 * std::min(asked, int_sysctl(max_sysctl)); }
 
-// The largest buffer `option` (SO_RCVBUF, SO_SNDBUF) among `fds`.
-int largest_buffer(const std::set<int>& fds, int option) {
+// The largest SO_RCVBUF among `fds`.
+int largest_receive_buffer(const std::set<int>& fds) {
   int largest = 0;
   for (int fd : fds) {
     int v = 0;
     socklen_t len = sizeof v;
-    if (::getsockopt(fd, SOL_SOCKET, option, &v, &len) == 0) largest = std::max(largest, v);
+    if (::getsockopt(fd, SOL_SOCKET, SO_RCVBUF, &v, &len) == 0) largest = std::max(largest, v);
   }
   return largest;
 }
@@ -597,7 +597,7 @@ TEST_P(Conformance, TheReceiveBufferAskedForIsWhatTheSocketsGet) {
   for (int fd : open_sockets())
     if (!before.contains(fd)) opened.insert(fd);
   ASSERT_FALSE(opened.empty());
-  EXPECT_EQ(largest_buffer(opened, SO_RCVBUF), want);
+  EXPECT_EQ(largest_receive_buffer(opened), want);
 }
 
 TEST_P(Conformance, BestEffortTopicsLoseWhatTheLossModelSaysAndReliableOnesNothing) {
