@@ -33,14 +33,19 @@ def target(t):
     return np.stack([50 + 35 * t, 295 - 35 * np.sin(t)], axis=1)
 
 
+def box_gap2(q, cell, side):
+    """Squared distance from q to the cell's box."""
+    a = np.array(cell) * side
+    g = np.maximum(0, np.maximum(a - q, q - (a + side)))
+    return (g * g).sum()
+
+
 def cells_within(q, radius, side):
     lo = np.floor((q - radius) / side).astype(int)
     hi = np.floor((q + radius) / side).astype(int)
     out = set()
     for cx, cy in itertools.product(range(lo[0], hi[0] + 1), range(lo[1], hi[1] + 1)):
-        a = np.array([cx, cy]) * side
-        g = np.maximum(0, np.maximum(a - q, q - (a + side)))
-        if (g * g).sum() <= radius * radius:
+        if box_gap2(q, (cx, cy), side) <= radius * radius:
             out.add((cx, cy))
     return out
 
@@ -49,12 +54,6 @@ def region_of(cell, region):
     if region == 0:  # one topic for every cell (--cells SIDE,MARGIN,SLACK,0)
         return (0, 0)
     return (cell[0] // region, cell[1] // region)
-
-
-def box_gap(q, cell, side):  # distance from q to the cell's box
-    a = np.array(cell) * side
-    g = np.maximum(0, np.maximum(a - q, q - (a + side)))
-    return float(np.sqrt((g * g).sum()))
 
 
 def replay(X, side, margin, slack, region, hyst=0.0):
@@ -67,7 +66,7 @@ def replay(X, side, margin, slack, region, hyst=0.0):
         x = X[k]
         cells = [tuple(np.floor(x[i] / side).astype(int)) for i in range(n)]
         if hyst > 0 and k > 0:
-            cells = [writer[i] if box_gap(x[i], writer[i], side) <= hyst else cells[i] for i in range(n)]
+            cells = [writer[i] if box_gap2(x[i], writer[i], side) <= hyst * hyst else cells[i] for i in range(n)]
         new_interest = list(interest)
         reader_changed = [False] * n
         for i in range(n):
