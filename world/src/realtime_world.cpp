@@ -20,6 +20,7 @@
 #include "flocktrack/transport/id_owners.hpp"
 #include "flocktrack/world/agent_liveness.hpp"
 #include "identity_checks.hpp"
+#include "run_end.hpp"
 #include "flocktrack/world/load_accounting.hpp"
 #include "flocktrack/world/simulation.hpp"
 
@@ -426,9 +427,7 @@ class RealtimeSession {
   }
 
   void end_run(RunPhase phase, int step) {
-    status_writer_->write({run_id_, phase, static_cast<std::uint32_t>(step), reason_});
-    const auto until = Clock::now() + milliseconds(500);
-    while (Clock::now() < until) p_.wait_for_data(milliseconds(50));
+    world::end_run(*status_writer_, {run_id_, phase, static_cast<std::uint32_t>(step), reason_}, stop_.load());
   }
 
   void print_line(const std::string& line) const {

@@ -16,6 +16,7 @@
 #include "flocktrack/transport/id_owners.hpp"
 #include "flocktrack/world/agent_liveness.hpp"
 #include "identity_checks.hpp"
+#include "run_end.hpp"
 #include "flocktrack/world/control_check.hpp"
 #include "flocktrack/world/join_placement.hpp"
 #include "flocktrack/world/load_accounting.hpp"
@@ -562,10 +563,7 @@ class WorldSession {
   }
 
   void end_run(RunPhase phase, int step) {
-    status_writer_->write({run_id_, phase, static_cast<std::uint32_t>(step), reason_});
-    // Give the status a moment to reach the agents before the participant goes.
-    const auto until = Clock::now() + milliseconds(500);
-    while (Clock::now() < until) p_.wait_for_data(milliseconds(50));
+    world::end_run(*status_writer_, {run_id_, phase, static_cast<std::uint32_t>(step), reason_}, stop_.load());
   }
 
   void print_line(const std::string& line) const {

@@ -17,7 +17,9 @@
 // DomainLease on it (TestDomain) so that launchers claiming a free domain
 // pass it by.
 // Everything stays on 127.0.0.1 (the backend's default configuration).
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <sched.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -77,6 +79,20 @@ int child_writer(int domain) {
       wb->write(b);
     }
     std::this_thread::sleep_for(100ms);
+  }
+  return 0;
+}
+
+// --child-status-writer <domain>: writes a RunStatus (reliable,
+// transient-local, depth 1) every 2 ms until killed (at most 30 s), faster
+// than a lost one is repaired (a repair waits out two 5 ms response delays).
+int child_status_writer(int domain) {
+  auto a = make_participant_for_child(domain);
+  auto w = a->create_writer<ft::RunStatus>();
+  const auto until = std::chrono::steady_clock::now() + 30s;
+  for (std::uint32_t step = 0; std::chrono::steady_clock::now() < until; ++step) {
+    w->write({9, ft::RunPhase::Running, step, ""});
+    std::this_thread::sleep_for(2ms);
   }
   return 0;
 }
@@ -385,6 +401,79 @@ TEST(FastddsParticipant, SamplesCrossProcessesSerialized) {
   EXPECT_EQ(ids.size(), 60u) << "keyed Body instances across processes";
 }
 
+// This thread in a network namespace of its own, with lo up and `loss` of
+// the UDP datagrams into it dropped (iptables statistic), for the object's
+// lifetime; what the thread creates or forks meanwhile stays in it. Needs
+// root; ok() says whether it worked.
+class LossyNetwork {
+ public:
+  explicit LossyNetwork(double loss) {
+    home_ = ::open("/proc/self/ns/net", O_RDONLY | O_CLOEXEC);
+    if (home_ < 0 || ::unshare(CLONE_NEWNET) != 0) return;
+    entered_ = true;
+    const std::string rule = "iptables -A INPUT -i lo -p udp -m statistic --mode random --probability " +
+                             std::to_string(loss) + " -j DROP";
+    ok_ = std::system("ip link set lo up") == 0 && std::system(rule.c_str()) == 0;
+  }
+  ~LossyNetwork() {
+    if (entered_) (void)::setns(home_, CLONE_NEWNET);
+    if (home_ >= 0) ::close(home_);
+  }
+  LossyNetwork(const LossyNetwork&) = delete;
+  LossyNetwork& operator=(const LossyNetwork&) = delete;
+  bool ok() const { return ok_; }
+
+ private:
+  int home_ = -1;
+  bool entered_ = false, ok_ = false;
+};
+
+// Fast DDS 2.9 refuses a reliable sample while the changes missing below it
+// would not fit in max_samples too. At max_samples = depth = 1 (RunStatus,
+// Roster) a reader that lost one status refused the next, and as the next
+// write always came before the repair, every one after it: under --delay at
+// n = 120, where a round trip outlasts the world's 500 ms status period, no
+// agent got a status in a whole run. Here the writer is faster than a repair
+// and 20 % of datagrams are lost; another process, as intra-process delivery
+// would skip the network.
+TEST(FastddsParticipant, AStatusWrittenFasterThanARepairStillArrivesUnderLoss) {
+  if (::geteuid() != 0) GTEST_SKIP() << "needs root for a network namespace of its own";
+  LossyNetwork network(0.2);
+  ASSERT_TRUE(network.ok()) << "could not set up the namespace (ip, iptables)";
+  const TestDomain d(13);
+  auto b = make(d, "lossy-reader");
+  auto r = b->create_reader<ft::RunStatus>();
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    const std::string dom = std::to_string(d);
+    ::execl(g_self.c_str(), g_self.c_str(), "--child-status-writer", dom.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  // From the first status on: under loss both sides' discovery may take a while.
+  std::vector<ft::RunStatus> got;
+  const bool first = eventually(
+      [&] {
+        b->wait_for_data(20ms);
+        r->take(got);
+        return !got.empty();
+      },
+      20s);
+  got.clear();
+  const auto until = std::chrono::steady_clock::now() + 3s;
+  while (first && std::chrono::steady_clock::now() < until) {
+    b->wait_for_data(20ms);
+    r->take(got);
+  }
+  ::kill(child, SIGKILL);
+  ::waitpid(child, nullptr, 0);
+  ASSERT_TRUE(first) << "no status from the child in 20 s";
+  // Taken only when the reader wakes (keep-last 1), so fewer than the ~1,500
+  // written; refused after the first loss, next to none.
+  std::cout << got.size() << " statuses taken in the 3 s after the first\n";
+  EXPECT_GE(got.size(), 50u);
+}
+
 TEST(FastddsParticipant, BadTuningIsRejected) {
   ::setenv("FLOCKTRACK_FASTDDS_TUNING", "nonsense=1", 1);
   EXPECT_THROW(make(test_domain(7), "bad"), std::invalid_argument);
@@ -506,6 +595,7 @@ int main(int argc, char** argv) {
   if (n > 0) g_self.assign(buf, static_cast<std::size_t>(n));
   if (argc == 3 && std::string(argv[1]) == "--child-writer") return child_writer(std::atoi(argv[2]));
   if (argc == 3 && std::string(argv[1]) == "--child-prober") return child_prober(std::atoi(argv[2]));
+  if (argc == 3 && std::string(argv[1]) == "--child-status-writer") return child_status_writer(std::atoi(argv[2]));
   ::testing::InitGoogleTest(&argc, argv);
   return RUN_ALL_TESTS();
 }

@@ -259,6 +259,17 @@ class CycloneWriter final : public RawWriter {
     return matches_before_ + matches_of(writer_);
   }
 
+  // Not under the lock, which a write from another thread would wait on for
+  // the whole timeout; a writer deleted meanwhile fails the wait, no more.
+  bool wait_for_acknowledgments(std::chrono::milliseconds timeout) override {
+    dds_entity_t writer = 0;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      writer = writer_;
+    }
+    return dds_wait_for_acks(writer, DDS_MSECS(timeout.count())) == DDS_RETCODE_OK;
+  }
+
  private:
   static std::uint64_t matches_of(dds_entity_t writer) {
     dds_publication_matched_status_t status{};

@@ -46,6 +46,8 @@ using eprosima::fastrtps::Duration_t;
 // Fast DDS keyed topics default to max_instances = 10 and silently drop every
 // instance (agent id) past the 10th.
 constexpr int kMaxInstances = 2048;
+// Readers' room for changes known to be missing (reader_qos).
+constexpr int kMissingChangesRoom = 1 << 20;
 
 Duration_t seconds(double s) {
   const auto whole = static_cast<int32_t>(s);
@@ -176,6 +178,16 @@ dds::DataReaderQos reader_qos(Topic topic, const Tuning& tuning) {
   dds::DataReaderQos q = dds::DATAREADER_QOS_DEFAULT;
   const TopicQos t = topic_qos(topic);
   apply_common_qos(q, t);
+  // Fast DDS 2.9 refuses a reliable sample while the changes missing below it
+  // would not fit in max_samples too (DataReaderHistory::can_change_be_added_nts),
+  // although keep-last would make room. At max_samples = depth = 1 (status,
+  // roster) sample N is refused while N - 1 is missing; the writer keeps only
+  // N + 1 by the time the request for N reaches it, and when its writes come
+  // faster than a round trip (a 500 ms status under --delay's 800 ms) the
+  // reader never takes one again: all 120 agents got no status in a whole
+  // run. The room is only a bound: keep-last still holds depth per instance,
+  // and the pools grow on demand from allocated_samples.
+  q.resource_limits().max_samples += kMissingChangesRoom;
   if (tuning.hbresp_ms > 0) q.reliable_reader_qos().times.heartbeatResponseDelay = millis(tuning.hbresp_ms);
   if (tuning.noack && t.reliable) q.reliable_reader_qos().disable_positive_ACKs.enabled = true;
   return q;
@@ -249,6 +261,10 @@ class FastWriter final : public RawWriter, private dds::DataWriterListener {
 
   int matched_readers() const override { return matched_.load(std::memory_order_relaxed); }
   std::uint64_t reader_matches() const override { return matches_.load(std::memory_order_relaxed); }
+
+  bool wait_for_acknowledgments(std::chrono::milliseconds timeout) override {
+    return writer_->wait_for_acknowledgments(millis(static_cast<int>(timeout.count()))) == ReturnCode_t::RETCODE_OK;
+  }
 
  private:
   void create(const Partitions& partitions) {

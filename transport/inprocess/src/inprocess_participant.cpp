@@ -17,6 +17,8 @@ class BusWriter final : public transport::RawWriter {
     core_->set_writer_partitions(id_, partitions);
   }
   int matched_readers() const override { return core_->matched_readers(id_); }
+  // The bus delivers in write(): nothing is ever outstanding.
+  bool wait_for_acknowledgments(std::chrono::milliseconds) override { return true; }
 
  private:
   std::shared_ptr<BusCore> core_;

@@ -43,6 +43,10 @@ class RawWriter {
   // reader, so a node re-sends its open step's sample when this grows (a
   // backend that keeps 0 leaves late readers to the nodes' timed repeats).
   virtual std::uint64_t reader_matches() const { return 0; }
+  // Blocks until every matched reliable reader has acknowledged every sample
+  // written, or `timeout` has passed; true if all did. For a best-effort
+  // writer, true at once.
+  virtual bool wait_for_acknowledgments(std::chrono::milliseconds timeout) = 0;
 };
 
 class RawReader {
@@ -75,6 +79,7 @@ class Writer {
   }
   int matched_readers() const { return raw_->matched_readers(); }
   std::uint64_t reader_matches() const { return raw_->reader_matches(); }
+  bool wait_for_acknowledgments(std::chrono::milliseconds timeout) { return raw_->wait_for_acknowledgments(timeout); }
 
  private:
   std::unique_ptr<RawWriter> raw_;

@@ -1,0 +1,33 @@
+// How both worlds end a run: the last RunStatus (Done or Aborted), then a
+// wait until every agent has acknowledged it, so that the participant does
+// not go while the status is still on its way. Under --delay a datagram is
+// held for up to seconds, and one the receiver lost is repaired only after a
+// round trip: the fixed 500 ms this replaced left 120 agents at n = 120
+// without the end, and each exited 1 after --world-timeout.
+#pragma once
+
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <string>
+
+#include "flocktrack/transport/participant.hpp"
+
+namespace flocktrack::world {
+
+// Bounded: a killed or paused agent that is still matched never acknowledges.
+// A world told to stop (SIGTERM, SIGINT) waits less: the launcher kills what
+// has not exited 3 s after its SIGTERM, and the world's summary comes after.
+inline constexpr std::chrono::milliseconds kEndAcknowledgmentWait{5000};
+inline constexpr std::chrono::milliseconds kEndAcknowledgmentWaitWhenStopped{500};
+
+inline void end_run(transport::Writer<transport::RunStatus>& status, const transport::RunStatus& last,
+                    bool stopped) {
+  status.write(last);
+  const auto bound = stopped ? kEndAcknowledgmentWaitWhenStopped : kEndAcknowledgmentWait;
+  if (!status.wait_for_acknowledgments(bound))
+    spdlog::info("world: not every agent acknowledged the end of the run within {} ms ({} status readers matched)",
+                 bound.count(), status.matched_readers());
+}
+
+}  // namespace flocktrack::world
