@@ -8,7 +8,10 @@
 #             ~10–20 ms. The holding process queued and released datagrams.
 #   lockstep: delay costs time, never correctness: bit-identical to
 #             flocktrack sim, 0 misses.
-# Both: --delay 0, -5, 5,6 (jitter > delay), 5,x, abc exit 2.
+# Both: discovery (datagrams to even, metatraffic ports) is held MS wall ms,
+# the samples MS / S (S the time scale, 1 in lock-step), and both kinds were
+# held; every agent exits 0 (the end of the run reached it through the hold).
+# --delay 0, -5, 5,6 (jitter > delay), 5,x, abc exit 2.
 # usage: realtime_delay.sh DOMAIN DDS MODE [AGENTS] [STEPS] [MS] [JITTER]
 source "$(dirname "$0")/faults_lib.sh"
 DOMAIN=$1 DDS=$2 MODE=$3 AGENTS=${4:-20} STEPS=${5:-300} MS=${6:-20} JITTER=${7:-0}
@@ -41,6 +44,14 @@ else
 fi
 [ "$(json "$S" "d['delay_ms'] == $MS and d['jitter_ms'] == $JITTER")" = True ] ||
   fail "delay_ms $(json "$S" "d['delay_ms']"), jitter_ms $(json "$S" "d['jitter_ms']")"
+scale=$( [ "$MODE" = lockstep ] && echo 1 || echo "$RT_TIME_SCALE")
+[ "$(json "$S" "abs(d['delay_wall_ms'] - $MS / $scale) < 1e-6 and d['delay_protocol_wall_ms'] == $MS")" = True ] ||
+  fail "held $(json "$S" "d['delay_wall_ms']") wall ms (want $MS / $scale), discovery" \
+    "$(json "$S" "d['delay_protocol_wall_ms']") (want $MS)"
+[ "$(json "$S" "0 < d['delay_queued_protocol'] < d['delay_queued']")" = True ] ||
+  fail "of $(json "$S" "d['delay_queued']") datagrams held, $(json "$S" "d['delay_queued_protocol']") were discovery's"
+failed=$(awk -F, '$1 ~ /^agent-/ && $3 != 0' "$run/logs/processes.csv")
+[ -z "$failed" ] || fail "agents exited non-zero: $failed; $(grep -h error "$run"/logs/agent-*.log | head -3)"
 queued=$(json "$S" "int(d['delay_queued'])")
 [ "$queued" -gt 0 ] && [ "$(json "$S" "d['delay_released'] > 0.9 * d['delay_queued']")" = True ] ||
   fail "the holding process queued $queued, released $(json "$S" "d['delay_released']")"

@@ -17,6 +17,7 @@
 #include <chrono>
 #include <cstring>
 #include <fstream>
+#include <optional>
 #include <queue>
 #include <random>
 #include <stdexcept>
@@ -24,6 +25,7 @@
 #include <vector>
 
 #include "flocktrack/io/cli.hpp"
+#include "flocktrack/transport/domain_ports.hpp"
 
 namespace flocktrack::cli {
 namespace {
@@ -82,14 +84,26 @@ std::string configure(int fd, Message m) {
   return "";
 }
 
+constexpr std::uint32_t kCopiedBytes = 64;
+
+// The UDP destination port of an IPv4 packet's first bytes, or 0 when they
+// are too short to hold it.
+std::uint16_t destination_port(const unsigned char* packet, std::size_t length) {
+  if (length < 1) return 0;
+  const std::size_t header = static_cast<std::size_t>(packet[0] & 0x0f) * 4;
+  if (header < 20 || length < header + 4) return 0;
+  return static_cast<std::uint16_t>((packet[header + 2] << 8) | packet[header + 3]);
+}
+
 struct Held {
   Clock::time_point release;
   std::uint32_t id;  // network order, as the kernel gave it
   bool operator>(const Held& o) const { return release > o.release; }
 };
 
-// Binds the queue: metadata only (the payload stays in the kernel), up to
-// 2^16 datagrams held. "" or what failed.
+// Binds the queue: the first 64 bytes of each packet (enough for any IPv4
+// header and the UDP ports; the rest stays in the kernel), up to 2^16
+// datagrams held. "" or what failed.
 std::string bind_queue(int fd, int queue_num) {
   nfqnl_msg_config_cmd bind{};
   bind.command = NFQNL_CFG_CMD_BIND;
@@ -97,8 +111,8 @@ std::string bind_queue(int fd, int queue_num) {
   if (auto e = configure(fd, Message(NFQNL_MSG_CONFIG, queue_num, NLM_F_ACK).add(NFQA_CFG_CMD, bind)); !e.empty())
     return "binding NFQUEUE " + std::to_string(queue_num) + ": " + e;
   nfqnl_msg_config_params params{};
-  params.copy_range = 0;
-  params.copy_mode = NFQNL_COPY_META;  // ids only: the payload stays in the kernel
+  params.copy_range = htonl(kCopiedBytes);
+  params.copy_mode = NFQNL_COPY_PACKET;
   const std::uint32_t maxlen = htonl(1u << 16);
   if (auto e = configure(fd, Message(NFQNL_MSG_CONFIG, queue_num, NLM_F_ACK).add(NFQA_CFG_PARAMS, params)); !e.empty())
     return "NFQUEUE copy mode: " + e;
@@ -111,9 +125,10 @@ std::string bind_queue(int fd, int queue_num) {
 // The datagrams held, each until its release time, and the counts.
 class Holder {
  public:
-  Holder(int fd, int queue_num, double delay_ms, double jitter_ms)
-      : fd_(fd), queue_num_(queue_num), delay_ms_(delay_ms), jitter_ms_(jitter_ms), random_(std::random_device{}()),
-        hold_ms_(delay_ms - jitter_ms, delay_ms + jitter_ms) {}
+  Holder(int fd, int queue_num, WallHold data, WallHold protocol)
+      : fd_(fd), queue_num_(queue_num), data_(data), protocol_(protocol), random_(std::random_device{}()),
+        data_ms_(data.delay_ms - data.jitter_ms, data.delay_ms + data.jitter_ms),
+        protocol_ms_(protocol.delay_ms - protocol.jitter_ms, protocol.delay_ms + protocol.jitter_ms) {}
 
   // Lets through every datagram whose time has come.
   void release_due() {
@@ -148,48 +163,61 @@ class Holder {
 
   void write_stats(const std::filesystem::path& stats) const {
     std::ofstream out(stats);  // closed before _exit, which runs no destructors
-    out << "delay_ms " << delay_ms_ << "\njitter_ms " << jitter_ms_ << "\nqueued " << queued_ << "\nreleased "
-        << released_ << "\nheld_at_exit " << held_.size() << "\nmax_held " << max_held_ << "\nsocket_overruns "
-        << overruns_ << "\n";
+    out << "wall_ms " << data_.delay_ms << "\nwall_jitter_ms " << data_.jitter_ms << "\nprotocol_wall_ms "
+        << protocol_.delay_ms << "\nprotocol_wall_jitter_ms " << protocol_.jitter_ms << "\nqueued " << queued_
+        << "\nqueued_protocol " << queued_protocol_ << "\nreleased " << released_ << "\nheld_at_exit "
+        << held_.size() << "\nmax_held " << max_held_ << "\nsocket_overruns " << overruns_ << "\n";
   }
 
  private:
-  // One packet message: its packet header attribute gives the id to release.
+  // One packet message: its packet header attribute gives the id to release,
+  // its payload the destination port that picks the hold.
   void hold_packet(nlmsghdr* h, Clock::time_point arrived) {
+    std::optional<std::uint32_t> id;
+    std::uint16_t port = 0;
     int attr_left = static_cast<int>(h->nlmsg_len - NLMSG_HDRLEN - NLMSG_ALIGN(sizeof(nfgenmsg)));
     auto* a = reinterpret_cast<nlattr*>(static_cast<char*>(NLMSG_DATA(h)) + NLMSG_ALIGN(sizeof(nfgenmsg)));
     for (; attr_left >= static_cast<int>(NLA_HDRLEN) && a->nla_len >= NLA_HDRLEN && a->nla_len <= attr_left;
          attr_left -= NLA_ALIGN(a->nla_len),
          a = reinterpret_cast<nlattr*>(reinterpret_cast<char*>(a) + NLA_ALIGN(a->nla_len))) {
-      if ((a->nla_type & NLA_TYPE_MASK) != NFQA_PACKET_HDR) continue;
-      nfqnl_msg_packet_hdr ph;
-      std::memcpy(&ph, reinterpret_cast<char*>(a) + NLA_HDRLEN, sizeof ph);
-      const double ms = std::max(0.0, hold_ms_(random_));
-      held_.push({arrived + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double, std::milli>(ms)),
-                  ph.packet_id});
-      ++queued_;
-      max_held_ = std::max(max_held_, held_.size());
+      const auto* value = reinterpret_cast<const unsigned char*>(a) + NLA_HDRLEN;
+      if ((a->nla_type & NLA_TYPE_MASK) == NFQA_PACKET_HDR) {
+        nfqnl_msg_packet_hdr ph;
+        std::memcpy(&ph, value, sizeof ph);
+        id = std::uint32_t{ph.packet_id};  // a copy: the field is packed
+      } else if ((a->nla_type & NLA_TYPE_MASK) == NFQA_PAYLOAD) {
+        port = destination_port(value, a->nla_len - NLA_HDRLEN);
+      }
     }
+    if (!id) return;
+    // A port not read (never seen: the copy holds any IPv4 header) is held as data.
+    const bool protocol = port != 0 && !transport::domain_ports::is_user_traffic_port(port);
+    const double ms = std::max(0.0, protocol ? protocol_ms_(random_) : data_ms_(random_));
+    held_.push({arrived + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double, std::milli>(ms)),
+                *id});
+    ++queued_;
+    if (protocol) ++queued_protocol_;
+    max_held_ = std::max(max_held_, held_.size());
   }
 
   int fd_, queue_num_;
-  double delay_ms_, jitter_ms_;
+  WallHold data_, protocol_;
   std::mt19937_64 random_;
-  std::uniform_real_distribution<double> hold_ms_;
+  std::uniform_real_distribution<double> data_ms_, protocol_ms_;
   std::priority_queue<Held, std::vector<Held>, std::greater<>> held_;
-  std::uint64_t queued_ = 0, released_ = 0, overruns_ = 0;
+  std::uint64_t queued_ = 0, queued_protocol_ = 0, released_ = 0, overruns_ = 0;
   std::size_t max_held_ = 0;
 };
 
 // The holding process: never returns.
-[[noreturn]] void hold_loop(int fd, int ready_fd, double delay_ms, double jitter_ms, int queue_num,
+[[noreturn]] void hold_loop(int fd, int ready_fd, WallHold data, WallHold protocol, int queue_num,
                             const std::filesystem::path& stats) {
   const std::string bound = bind_queue(fd, queue_num);
   const std::string answer = bound.empty() ? "ok" : bound;
   (void)!write(ready_fd, answer.c_str(), answer.size());
   close(ready_fd);
   if (!bound.empty()) _exit(1);
-  Holder holder(fd, queue_num, delay_ms, jitter_ms);
+  Holder holder(fd, queue_num, data, protocol);
   std::vector<char> buf(1 << 16);
   while (!g_stop) {
     holder.release_due();
@@ -225,8 +253,7 @@ DelaySpec parse_delay(const std::string& text) {
   return d;
 }
 
-DelayQueue start_delay_queue(double wall_delay_ms, double wall_jitter_ms, int queue_num,
-                             const std::filesystem::path& stats) {
+DelayQueue start_delay_queue(WallHold data, WallHold protocol, int queue_num, const std::filesystem::path& stats) {
   const int fd = socket(AF_NETLINK, SOCK_RAW | SOCK_CLOEXEC, NETLINK_NETFILTER);
   if (fd < 0) throw std::runtime_error(std::string("--delay: netlink socket: ") + std::strerror(errno));
   const int size = 16 << 20;
@@ -253,7 +280,7 @@ DelayQueue start_delay_queue(double wall_delay_ms, double wall_jitter_ms, int qu
     sa.sa_handler = on_term;
     sigaction(SIGTERM, &sa, nullptr);
     sigaction(SIGINT, &sa, nullptr);
-    hold_loop(fd, ready[1], wall_delay_ms, wall_jitter_ms, queue_num, stats);
+    hold_loop(fd, ready[1], data, protocol, queue_num, stats);
   }
   close(fd);
   close(ready[1]);

@@ -60,13 +60,18 @@ DelayQueue set_up_network(const RunPlan& plan, const fs::path& logs) {
               << " of UDP datagrams on loopback\n";
   }
   if (plan.delay) {
-    // Simulated ms in real time: the wall hold is MS / S.
-    const double wall_delay_ms = plan.delay->delay_ms / plan.time_scale;
-    const double wall_jitter_ms = plan.delay->jitter_ms / plan.time_scale;
-    delay_queue = start_delay_queue(wall_delay_ms, wall_jitter_ms, 0, logs / "delay.txt");
+    // Simulated ms in real time: the flock's samples are held MS / S wall
+    // ms. Discovery is held MS wall ms: its timers (heartbeats, resends,
+    // leases) run on the wall clock, unscaled, and held MS / S (400 ms at
+    // --delay 20 and S = 0.05) its reliable exchanges piled up faster than
+    // they completed at n = 120. In lock-step (S = 1) the two are the same.
+    const WallHold data{plan.delay->delay_ms / plan.time_scale, plan.delay->jitter_ms / plan.time_scale};
+    const WallHold protocol{plan.delay->delay_ms, plan.delay->jitter_ms};
+    delay_queue = start_delay_queue(data, protocol, 0, logs / "delay.txt");
     add_delay_rule(0, logs / "netns.log");
-    std::cerr << "flocktrack run: in a network namespace of its own, holding every UDP datagram " << wall_delay_ms
-              << " +- " << wall_jitter_ms << " wall ms (pid " << delay_queue.pid << ")\n";
+    std::cerr << "flocktrack run: in a network namespace of its own, holding every UDP datagram " << data.delay_ms
+              << " +- " << data.jitter_ms << " wall ms, discovery's " << protocol.delay_ms << " +- "
+              << protocol.jitter_ms << " wall ms (pid " << delay_queue.pid << ")\n";
   }
   return delay_queue;
 }

@@ -130,9 +130,8 @@ void add_launcher_fields(const RunPlan& plan, const FaultInjector& faults, const
                    {"killed", json_ids(faults.killed())},
                    {"paused", json_ids(faults.paused())},
                    {"joined", json_ids(joined)}};
-  if (plan.delay)  // what the holding process did (logs/delay.txt), e.g. delay_queued, delay_released
-    for (auto& f : stats_fields(logs / "delay.txt", "delay_"))
-      if (f.first != "delay_delay_ms" && f.first != "delay_jitter_ms") fields.push_back(std::move(f));
+  if (plan.delay)  // what the holding process did (logs/delay.txt), e.g. delay_wall_ms, delay_queued_protocol
+    for (auto& f : stats_fields(logs / "delay.txt", "delay_")) fields.push_back(std::move(f));
   add_summary_fields(fs::path(plan.out_dir) / "summary.json", fields);
 }
 
