@@ -10,7 +10,8 @@
 #             flocktrack sim, 0 misses.
 # Both: discovery (datagrams to even, metatraffic ports) is held MS wall ms,
 # the samples MS / S (S the time scale, 1 in lock-step), and both kinds were
-# held; every agent exits 0 (the end of the run reached it through the hold).
+# held, and the kernel dropped none of them; every agent exits 0 (the end of
+# the run reached it through the hold).
 # --delay 0, -5, 5,6 (jitter > delay), 5,x, abc exit 2.
 # usage: realtime_delay.sh DOMAIN DDS MODE [AGENTS] [STEPS] [MS] [JITTER]
 source "$(dirname "$0")/faults_lib.sh"
@@ -52,6 +53,11 @@ scale=$( [ "$MODE" = lockstep ] && echo 1 || echo "$RT_TIME_SCALE")
   fail "of $(json "$S" "d['delay_queued']") datagrams held, $(json "$S" "d['delay_queued_protocol']") were discovery's"
 failed=$(awk -F, '$1 ~ /^agent-/ && $3 != 0' "$run/logs/processes.csv")
 [ -z "$failed" ] || fail "agents exited non-zero: $failed; $(grep -h error "$run"/logs/agent-*.log | head -3)"
+# The delay adds no loss: the kernel dropped nothing it should have queued
+# for the holding process (a full queue, or an overrun of its socket).
+[ "$(json "$S" "d['delay_dropped_queue_full'] == 0 and d['delay_dropped_socket_full'] == 0")" = True ] ||
+  fail "the kernel dropped $(json "$S" "d['delay_dropped_queue_full']") datagrams at a full queue and" \
+    "$(json "$S" "d['delay_dropped_socket_full']") at a full socket of the holding process"
 queued=$(json "$S" "int(d['delay_queued'])")
 [ "$queued" -gt 0 ] && [ "$(json "$S" "d['delay_released'] > 0.9 * d['delay_queued']")" = True ] ||
   fail "the holding process queued $queued, released $(json "$S" "d['delay_released']")"

@@ -95,6 +95,23 @@ std::uint16_t destination_port(const unsigned char* packet, std::size_t length) 
   return static_cast<std::uint16_t>((packet[header + 2] << 8) | packet[header + 3]);
 }
 
+// What the kernel dropped instead of queueing for us: datagrams that found
+// the queue full, and those whose message to our socket found it full (an
+// overrun: the datagram is dropped, not held). Both are loss the user did not
+// ask for. From /proc/net/netfilter/nfnetlink_queue (this namespace's):
+// "queue portid total copy_mode copy_range queue_dropped user_dropped id 1".
+struct KernelDrops {
+  long long queue_full = -1, socket_full = -1;  // -1: not readable
+};
+KernelDrops kernel_drops(int queue_num) {
+  std::ifstream in("/proc/net/netfilter/nfnetlink_queue");
+  long long q = 0, portid = 0, total = 0, mode = 0, range = 0, queue_dropped = 0, user_dropped = 0;
+  std::string rest;
+  while (in >> q >> portid >> total >> mode >> range >> queue_dropped >> user_dropped && std::getline(in, rest))
+    if (q == queue_num) return {queue_dropped, user_dropped};
+  return {};
+}
+
 struct Held {
   Clock::time_point release;
   std::uint32_t id;  // network order, as the kernel gave it
@@ -152,7 +169,7 @@ class Holder {
   void receive(std::vector<char>& buf) {
     const ssize_t got = recv(fd_, buf.data(), buf.size(), MSG_DONTWAIT);
     if (got < 0) {
-      if (errno == ENOBUFS) ++overruns_;  // the socket overflowed: those datagrams stay queued in the kernel
+      if (errno == ENOBUFS) ++overruns_;  // the socket overflowed: the kernel dropped those datagrams (dropped_socket_full)
       return;
     }
     const auto arrived = Clock::now();
@@ -162,11 +179,13 @@ class Holder {
   }
 
   void write_stats(const std::filesystem::path& stats) const {
+    const KernelDrops drops = kernel_drops(queue_num_);
     std::ofstream out(stats);  // closed before _exit, which runs no destructors
     out << "wall_ms " << data_.delay_ms << "\nwall_jitter_ms " << data_.jitter_ms << "\nprotocol_wall_ms "
         << protocol_.delay_ms << "\nprotocol_wall_jitter_ms " << protocol_.jitter_ms << "\nqueued " << queued_
         << "\nqueued_protocol " << queued_protocol_ << "\nreleased " << released_ << "\nheld_at_exit "
-        << held_.size() << "\nmax_held " << max_held_ << "\nsocket_overruns " << overruns_ << "\n";
+        << held_.size() << "\nmax_held " << max_held_ << "\nsocket_overruns " << overruns_
+        << "\ndropped_queue_full " << drops.queue_full << "\ndropped_socket_full " << drops.socket_full << "\n";
   }
 
  private:
@@ -256,7 +275,9 @@ DelaySpec parse_delay(const std::string& text) {
 DelayQueue start_delay_queue(WallHold data, WallHold protocol, int queue_num, const std::filesystem::path& stats) {
   const int fd = socket(AF_NETLINK, SOCK_RAW | SOCK_CLOEXEC, NETLINK_NETFILTER);
   if (fd < 0) throw std::runtime_error(std::string("--delay: netlink socket: ") + std::strerror(errno));
-  const int size = 16 << 20;
+  // Each queued datagram is a message of ~150 bytes (64 of them the packet's
+  // head): at n = 120, 16 MiB overran a few times a run.
+  const int size = 64 << 20;
   setsockopt(fd, SOL_SOCKET, SO_RCVBUFFORCE, &size, sizeof size);
   sockaddr_nl self{};
   self.nl_family = AF_NETLINK;
