@@ -6,6 +6,7 @@
 #include <linux/netfilter/nfnetlink_queue.h>
 #include <linux/netlink.h>
 #include <poll.h>
+#include <sched.h>
 #include <signal.h>
 #include <sys/prctl.h>
 #include <sys/socket.h>
@@ -297,6 +298,18 @@ DelayQueue start_delay_queue(WallHold data, WallHold protocol, int queue_num, co
     close(ready[0]);
     prctl(PR_SET_PDEATHSIG, SIGKILL);  // a datagram held past the launcher is of no use
     if (getppid() != parent) _exit(1);
+    // The network must not be starved by the flock it carries: at equal
+    // priority with 30 busy agents on 2 cores the holder fell behind, the
+    // kernel's queue (held + not yet read) filled, and it dropped 404,203
+    // datagrams in one 1000-step run. Real-time priority: it runs when a
+    // datagram waits and sleeps in poll() otherwise (its work is a recv and
+    // a verdict per datagram).
+    sched_param realtime{};
+    realtime.sched_priority = 10;
+    if (sched_setscheduler(0, SCHED_FIFO, &realtime) != 0) {
+      const char warn[] = "flocktrack run: --delay: the holding process could not get real-time priority\n";
+      (void)!write(STDERR_FILENO, warn, sizeof warn - 1);
+    }
     struct sigaction sa {};
     sa.sa_handler = on_term;
     sigaction(SIGTERM, &sa, nullptr);
