@@ -76,8 +76,9 @@ void declare_options(io::CommandLine& cl) {
               "drop P (0..1) of every UDP datagram, in a network namespace the launcher creates "
               "(needs root and iptables; the host's interfaces are not touched)")
       .option("delay", "MS[,JITTER]",
-              "hold every UDP datagram MS +- JITTER ms (uniform; simulated ms in realtime, "
-              "wall ms in lockstep) in the launcher's network namespace (NFQUEUE; root)");
+              "hold every UDP datagram MS +- JITTER ms (uniform) in the launcher's network namespace "
+              "(NFQUEUE; root); in realtime the samples MS simulated ms, DDS discovery MS wall ms; in "
+              "lockstep both wall ms");
 }
 
 // --scenario, --law, --agents and --initial (which sets the agent count).
