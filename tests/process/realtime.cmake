@@ -29,7 +29,7 @@ foreach(b IN LISTS FLOCKTRACK_BACKENDS)
   flocktrack_process_test(process.realtime.paused.${b} realtime_paused.sh process 600 ${paused} ${b} 20 600 2 0.3 4 2)
   # 2 agents join a running flock of 20 at t = 0.2 s (domain of the clean test); lock-step refuses --join.
   flocktrack_process_test(process.realtime.join.${b} realtime_join.sh process 600 ${clean} ${b} 20 600 2 0.2)
-  # --delay 20 (simulated ms) on every UDP datagram (NFQUEUE in the launcher's namespace): p05 control age >= 40 ms.
+  # --delay 20 (the samples 20 simulated ms, discovery 20 wall ms; NFQUEUE in the launcher's namespace): p05 control age >= 40 ms.
   flocktrack_process_test(process.realtime.delay.${b} realtime_delay.sh process 600 ${delayed} ${b} realtime 20 300 20 0)
   # Lock-step with --delay 5,2 (wall ms): bit-identical to flocktrack sim, 0 misses.
   flocktrack_process_test(process.lockstep.delay.${b} realtime_delay.sh process 600 ${delayed_lockstep} ${b} lockstep 10 100 5 2)
