@@ -145,8 +145,7 @@ class Holder {
  public:
   Holder(int fd, int queue_num, WallHold data, WallHold protocol)
       : fd_(fd), queue_num_(queue_num), data_(data), protocol_(protocol), random_(std::random_device{}()),
-        data_ms_(data.delay_ms - data.jitter_ms, data.delay_ms + data.jitter_ms),
-        protocol_ms_(protocol.delay_ms - protocol.jitter_ms, protocol.delay_ms + protocol.jitter_ms) {}
+        data_ms_(spread(data)), protocol_ms_(spread(protocol)) {}
 
   // Lets through every datagram whose time has come.
   void release_due() {
@@ -190,6 +189,10 @@ class Holder {
   }
 
  private:
+  static std::uniform_real_distribution<double> spread(WallHold h) {
+    return std::uniform_real_distribution<double>(h.delay_ms - h.jitter_ms, h.delay_ms + h.jitter_ms);
+  }
+
   // One packet message: its packet header attribute gives the id to release,
   // its payload the destination port that picks the hold.
   void hold_packet(nlmsghdr* h, Clock::time_point arrived) {

@@ -111,6 +111,18 @@ int child_prober(int domain) {
   return 0;
 }
 
+// This binary again as a child in `mode` (--child-writer, ...) on `domain`;
+// -1 if fork failed. The caller kills and reaps it.
+pid_t start_child(const char* mode, int domain) {
+  const pid_t child = ::fork();
+  if (child == 0) {
+    const std::string dom = std::to_string(domain);
+    ::execl(g_self.c_str(), g_self.c_str(), mode, dom.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  return child;
+}
+
 int test_domain(int n) {
   int base = 21;
   if (const char* v = std::getenv("FLOCKTRACK_TEST_DOMAIN_BASE")) base = std::atoi(v);
@@ -371,13 +383,8 @@ TEST(FastddsParticipant, SamplesCrossProcessesSerialized) {
   auto b = make(d, "xproc-reader");
   auto rc = b->create_reader<ft::RunConfig>();
   auto rb = b->create_reader<ft::Body>();
-  const pid_t child = ::fork();
+  const pid_t child = start_child("--child-writer", d);
   ASSERT_GE(child, 0);
-  if (child == 0) {
-    const std::string dom = std::to_string(d);
-    ::execl(g_self.c_str(), g_self.c_str(), "--child-writer", dom.c_str(), static_cast<char*>(nullptr));
-    ::_exit(127);
-  }
   auto cfg = take_until(*b, *rc, 1, 10s);
   // Body is best-effort and volatile: the child repeats its 60 samples.
   std::vector<ft::Body> bodies;
@@ -443,13 +450,8 @@ TEST(FastddsParticipant, AStatusWrittenFasterThanARepairStillArrivesUnderLoss) {
   const TestDomain d(13);
   auto b = make(d, "lossy-reader");
   auto r = b->create_reader<ft::RunStatus>();
-  const pid_t child = ::fork();
+  const pid_t child = start_child("--child-status-writer", d);
   ASSERT_GE(child, 0);
-  if (child == 0) {
-    const std::string dom = std::to_string(d);
-    ::execl(g_self.c_str(), g_self.c_str(), "--child-status-writer", dom.c_str(), static_cast<char*>(nullptr));
-    ::_exit(127);
-  }
   // From the first status on: under loss both sides' discovery may take a while.
   std::vector<ft::RunStatus> got;
   const bool first = eventually(
@@ -573,13 +575,8 @@ TEST(FastddsParticipant, AdjacentDomainsNeverMeet) {
   ASSERT_EQ(below, d - 1);
   auto here = make(d, "here");
   auto r = here->create_reader<ft::RunConfig>();
-  const pid_t child = ::fork();
+  const pid_t child = start_child("--child-prober", d - 1);
   ASSERT_GE(child, 0);
-  if (child == 0) {
-    const std::string dom = std::to_string(d - 1);
-    ::execl(g_self.c_str(), g_self.c_str(), "--child-prober", dom.c_str(), static_cast<char*>(nullptr));
-    ::_exit(127);
-  }
   // Absence cannot be awaited: give discovery as long as a same-domain match
   // takes on a busy machine (a second here).
   const bool met = eventually([&] { return r->matched_writers() > 0; }, 5s);

@@ -74,6 +74,7 @@ constexpr std::uint16_t user_unicast_port(int domain, int index) {
 }
 constexpr std::uint16_t discovery_server_port(int domain) { return port(domain, kServerOffset); }
 constexpr std::uint16_t first_port(int domain) { return port(domain, 0); }
+constexpr std::uint16_t last_port(int domain) { return port(domain, kDomainGain - 1); }
 
 // A datagram to an odd port is user traffic (samples), to an even one
 // metatraffic (discovery): the base and both gains are even, the user
@@ -82,6 +83,5 @@ constexpr bool is_user_traffic_port(std::uint16_t port) { return port % 2 == 1; 
 static_assert(kPortBase % 2 == 0 && kDomainGain % 2 == 0 && kParticipantGain % 2 == 0);
 static_assert(kUnicastUserOffset % 2 == 1 && kMulticastUserOffset % 2 == 1 && (kServerOffset + 1) % 2 == 1);
 static_assert(kUnicastMetaOffset % 2 == 0 && kMulticastMetaOffset % 2 == 0 && kServerOffset % 2 == 0);
-constexpr std::uint16_t last_port(int domain) { return port(domain, kDomainGain - 1); }
 
 }  // namespace flocktrack::transport::domain_ports
