@@ -32,21 +32,22 @@ using transport::RunPhase;
 using transport::RunStatus;
 
 // When a wait has lasted long enough that a missing DDS match, not a lost
-// sample, is the likely cause: after `first` (2 s), then doubling up to 32 s.
+// sample, is the likely cause: after `first`, then doubling up to `cap`.
 class Renewal {
  public:
-  explicit Renewal(std::chrono::seconds first = std::chrono::seconds(2))
-      : interval_(first), at_(Clock::now() + first) {}
+  explicit Renewal(std::chrono::seconds first = std::chrono::seconds(2), std::chrono::seconds cap = std::chrono::seconds(32))
+      : interval_(first), cap_(std::max(cap, first)), at_(Clock::now() + first) {}
 
   bool due(Clock::time_point now) {
     if (now < at_) return false;
     at_ = now + interval_;
-    interval_ = std::min(interval_ * 2, std::chrono::seconds(32));
+    interval_ = std::min(interval_ * 2, cap_);
     return true;
   }
 
  private:
   std::chrono::seconds interval_;
+  std::chrono::seconds cap_;
   Clock::time_point at_;
 };
 
@@ -183,10 +184,14 @@ class Session {
 
   Wait gather() {
     auto next_report = Clock::now() + std::chrono::seconds(5);
-    // Step 0 makes every agent's first matches at once: renewing its readers
-    // after 2 s there only added to a discovery load that had not settled
-    // (ladder row 20), so the first renewal of step 0 comes after 30 s.
-    Renewal renewal(std::chrono::seconds(k_ == 0 ? 30 : 2));
+    // Step 0 makes every agent's first matches at once, and through Fast
+    // DDS's discovery server they can take tens of seconds on 2 cores. A
+    // renewal there is more discovery work on a machine already short of it:
+    // renewals from 30 s on turned slow steps 0 (done in 23 s without them)
+    // into ones that never finished, 113 agents renewing every 32 s for 20
+    // minutes (ladder rows 20 and 30). So step 0 renews only every 5 minutes,
+    // for a match that truly never completes.
+    Renewal renewal = k_ == 0 ? Renewal(std::chrono::seconds(300), std::chrono::seconds(300)) : Renewal();
     const Wait w = wait_until(
         [&] {
           if (complete()) return true;
