@@ -383,7 +383,7 @@ TEST(EdgeCases, LostSamplesCostTimeNeverCorrectness) {
 
 // A reader that matched but never delivers (seen once through Fast DDS's
 // discovery server): every state sent to one agent after its first control
-// (past step 0, whose first renewal waits 30 s) is lost until that agent,
+// (past step 0, whose first renewal waits 5 minutes) is lost until that agent,
 // after 2 s of waiting, renews its state readers; or every body from its 5th
 // on until it renews its body reader. Only the renewal ends the
 // blackout, so the run completes only if the renewal happens and the
