@@ -9,6 +9,7 @@
 #include <set>
 
 #include "flocktrack/agent/neighbour_inbox.hpp"
+#include "flocktrack/agent/renewal.hpp"
 #include "flocktrack/agent/state_exchange.hpp"
 #include "flocktrack/common/backoff.hpp"
 #include "flocktrack/common/com_consensus.hpp"
@@ -30,26 +31,6 @@ using transport::Ownership;
 using transport::ParticipantKey;
 using transport::RunPhase;
 using transport::RunStatus;
-
-// When a wait has lasted long enough that a missing DDS match, not a lost
-// sample, is the likely cause: after `first`, then doubling up to `cap`.
-class Renewal {
- public:
-  explicit Renewal(std::chrono::seconds first = std::chrono::seconds(2), std::chrono::seconds cap = std::chrono::seconds(32))
-      : interval_(first), cap_(std::max(cap, first)), at_(Clock::now() + first) {}
-
-  bool due(Clock::time_point now) {
-    if (now < at_) return false;
-    at_ = now + interval_;
-    interval_ = std::min(interval_ * 2, cap_);
-    return true;
-  }
-
- private:
-  std::chrono::seconds interval_;
-  std::chrono::seconds cap_;
-  Clock::time_point at_;
-};
 
 // How a wait ended. Ended: the world completed the run or we were asked to
 // stop (exit 0). Failed: `Session::failure_` says why, e.g. the world
@@ -152,7 +133,7 @@ class Session {
         [&] {
           if (have_body_) return true;
           if (k == 0 || world_step_ < k) return false;
-          if (!renewal) renewal.emplace();
+          if (!renewal) renewal.emplace(Clock::now());
           if (renewal->due(Clock::now())) {  // as in gather(): a match that never completed
             spdlog::warn("agent {}: step {}: renewing the body reader (no body yet)", id_, k);
             body_reader_ = p_.create_reader<Body>({}, transport::body_subtopic(id_));
@@ -184,14 +165,7 @@ class Session {
 
   Wait gather() {
     auto next_report = Clock::now() + std::chrono::seconds(5);
-    // Step 0 makes every agent's first matches at once, and through Fast
-    // DDS's discovery server they can take tens of seconds on 2 cores. A
-    // renewal there is more discovery work on a machine already short of it:
-    // renewals from 30 s on turned slow steps 0 (done in 23 s without them)
-    // into ones that never finished, 113 agents renewing every 32 s for 20
-    // minutes (ladder rows 20 and 30). So step 0 renews only every 5 minutes,
-    // for a match that truly never completes.
-    Renewal renewal = k_ == 0 ? Renewal(std::chrono::seconds(300), std::chrono::seconds(300)) : Renewal();
+    Renewal renewal = Renewal::for_states(k_, Clock::now());  // step 0: every 5 minutes (renewal.hpp)
     const Wait w = wait_until(
         [&] {
           if (complete()) return true;

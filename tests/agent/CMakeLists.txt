@@ -5,6 +5,7 @@ add_executable(agent_unit_tests
   state_exchange_test.cpp
   neighbour_inbox_test.cpp
   fresh_states_test.cpp
+  renewal_test.cpp
 )
 target_link_libraries(agent_unit_tests PRIVATE flocktrack::agent flocktrack::inprocess GTest::gtest_main flocktrack::options)
 gtest_discover_tests(agent_unit_tests PROPERTIES LABELS "unit" DISCOVERY_TIMEOUT 60)
