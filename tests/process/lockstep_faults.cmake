@@ -1,6 +1,6 @@
 # Lock-step under faults (real processes, real DDS): starved and paused
 # agents, a killed agent, UDP loss, a late joiner, --join, orphans of a killed
-# launcher or world, a dropped remote agent coming back, a foreign world on
+# launcher or world, a dropped remote agent coming back, a stalled step, a foreign world on
 # the domain. Domains 67..79, no other test uses them; tests that share one
 # never run at once (RESOURCE_LOCK dds). include()d at the end of
 # tests/process/CMakeLists.txt.
@@ -33,6 +33,9 @@ foreach(b IN LISTS FLOCKTRACK_BACKENDS)
   flocktrack_process_test(process.faults.agent_revoked.${b} agent_revoked.sh process 600 79 ${b} 8)
   flocktrack_process_test(process.faults.foreign_world.${b} foreign_world.sh process 600 69 ${b})
   flocktrack_process_test(process.faults.world_aborted.${b} world_aborted.sh process 300 69 ${b})
+  # A paused agent is waited for; a running one that sends nothing (its traffic cut in the test's own network
+  # namespace) ends the run as failed after --stall-timeout.
+  flocktrack_process_test(process.faults.stalled.${b} lockstep_stalled.sh process 300 69 ${b} 4 4)
 endforeach()
 # process.agent_killed (CMakeLists.txt, domain 62) is the Fast DDS one.
 if("cyclonedds" IN_LIST FLOCKTRACK_BACKENDS)

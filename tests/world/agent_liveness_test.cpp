@@ -36,15 +36,21 @@ pid_t sleeper(const char* name) {
   return pid;
 }
 
-TEST(AgentLiveness, StoppedIsAliveKilledIsDead) {
+TEST(AgentLiveness, StoppedIsPausedContinuedIsAliveKilledIsDead) {
   const pid_t pid = sleeper("flocktrack-agent");
   const auto local = find_local_agent(pid, host());
   ASSERT_TRUE(local);
   EXPECT_EQ(probe(*local), Liveness::Alive);
   kill(pid, SIGSTOP);
-  EXPECT_EQ(probe(*local), Liveness::Alive);  // paused costs time, not the agent
-  kill(pid, SIGKILL);
   for (int i = 0; i < 200 && probe(*local) == Liveness::Alive; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  EXPECT_EQ(probe(*local), Liveness::Paused);  // paused costs time, not the agent
+  kill(pid, SIGCONT);
+  for (int i = 0; i < 200 && probe(*local) == Liveness::Paused; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  EXPECT_EQ(probe(*local), Liveness::Alive);
+  kill(pid, SIGKILL);
+  for (int i = 0; i < 200 && probe(*local) != Liveness::Dead; ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   EXPECT_EQ(probe(*local), Liveness::Dead);  // a zombie, not yet reaped
   waitpid(pid, nullptr, 0);

@@ -48,6 +48,10 @@ void declare_options(io::CommandLine& cl) {
               "drop a remote agent whose control is this late (agents here are dropped only when their process "
               "is gone: a slow or paused agent costs time, never correctness)",
               io::seconds_text(world_defaults.agent_timeout))
+      .option("stall-timeout", "SECONDS",
+              "lockstep: fail the run when a step gets no control for this long while every agent it waits for "
+              "runs (a stuck run is reported, a paused agent is waited for)",
+              io::seconds_text(world_defaults.stall_timeout))
       .option("stagger-ms", "MS", "pause between agent starts", std::to_string(plan_defaults.stagger_ms))
       .option("wave", "K", "start agents K at a time, each wave once the previous one has joined (0: all at once)",
               std::to_string(plan_defaults.wave))
@@ -171,6 +175,8 @@ void read_world_args(const io::CommandLine& cl, RunPlan& plan) {
                      cl.get("join-timeout"),
                      "--agent-timeout",
                      cl.get("agent-timeout"),
+                     "--stall-timeout",
+                     cl.get("stall-timeout"),
                      "--snapshot-every",
                      cl.get("snapshot-every"),
                      "--progress"};

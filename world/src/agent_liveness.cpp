@@ -53,6 +53,7 @@ Liveness probe(const LocalProcess& process) {
   const auto stat = read_stat(process.pid);
   if (!stat || stat->state == 'Z' || stat->state == 'X' || stat->start_time != process.start_time)
     return Liveness::Dead;
+  if (stat->state == 'T' || stat->state == 't') return Liveness::Paused;
   return Liveness::Alive;
 }
 

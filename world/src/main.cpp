@@ -50,6 +50,10 @@ void declare_options(io::CommandLine& cl) {
               "drop a remote agent (another host or container) whose control is this late; local agents are "
               "dropped only when their process is gone",
               io::seconds_text(defaults.agent_timeout))
+      .option("stall-timeout", "SECONDS",
+              "lockstep: fail the run when a step gets no control for this long while every agent it waits for "
+              "runs (a paused agent is waited for)",
+              io::seconds_text(defaults.stall_timeout))
       .option("snapshot-every", "K", "write every agent's state every K steps", std::to_string(defaults.snapshot_every))
       .option("mode", "MODE",
               "lockstep (bit-identical to flocktrack sim), or realtime: integrate on the scaled "
@@ -109,6 +113,7 @@ void read_world_options(const io::CommandLine& cl, world::WorldOptions& options)
   options.dds = cl.get("dds");
   options.join_timeout = std::chrono::milliseconds(cl.get_int("join-timeout", 1, 86400) * 1000);
   options.agent_timeout = positive_seconds(cl, "agent-timeout");
+  options.stall_timeout = positive_seconds(cl, "stall-timeout");
   options.snapshot_every = static_cast<int>(cl.get_int("snapshot-every", 0, 1000000000));
   options.progress_lines = cl.flag_set("progress");
 }

@@ -361,6 +361,8 @@ class WorldSession {
     auto next_liveness = Clock::now() + kLivenessEvery;
     const auto step_start = Clock::now();
     auto next_report = step_start + std::chrono::seconds(5);
+    int settled = 0;  // answered + dropped when last seen to change
+    auto last_change = step_start;
     while (s.answered + s.dropped < static_cast<int>(s.agents.size())) {
       if (housekeeping(k) == Outcome::Ended) return Outcome::Ended;
       incoming.clear();
@@ -373,6 +375,13 @@ class WorldSession {
       if (now >= next_liveness) {
         revised = drop_the_dead(s);
         next_liveness = now + kLivenessEvery;
+        // A step that waits for a paused agent is slow by the user's will, not stuck.
+        if (s.answered + s.dropped != settled || waits_for_a_paused_agent(s)) {
+          settled = s.answered + s.dropped;
+          last_change = now;
+        } else if (now - last_change >= options_.stall_timeout) {
+          return stalled(s, k, now - last_change);
+        }
       }
       if (now >= next_report) {
         report_waiting(s, k, now - step_start);
@@ -442,6 +451,32 @@ class WorldSession {
   FlockMetrics metrics_now() const {
     if (!feed_) return sim_->metrics();
     return measure_flock(sim_->agents(), sim_->neighbours(), sim_->model().obstacles, feed_->at(sim_->step_index())->q);
+  }
+
+  bool waits_for_a_paused_agent(const StepState& s) const {
+    for (std::size_t i = 0; i < s.agents.size(); ++i) {
+      if (!s.waiting_for(static_cast<int>(i))) continue;
+      const Slot& slot = slots_[s.agents[i].id];
+      if (slot.local && probe(*slot.local) == Liveness::Paused) return true;
+    }
+    return false;
+  }
+
+  // Ends a step in which agents that run (neither dead nor paused) sent no
+  // control for --stall-timeout: waiting longer would only hide a stuck run.
+  Outcome stalled(const StepState& s, int k, Clock::duration quiet) {
+    std::string who;
+    int count = 0;
+    for (std::size_t i = 0; i < s.agents.size(); ++i) {
+      if (!s.waiting_for(static_cast<int>(i))) continue;
+      if (++count <= 8) who += (who.empty() ? "" : ", ") + std::to_string(s.agents[i].id);
+    }
+    reason_ = "step " + std::to_string(k) + " made no progress for " +
+              std::to_string(std::chrono::duration_cast<std::chrono::seconds>(quiet).count()) +
+              " s (--stall-timeout): " + std::to_string(count) + " running agent(s) sent no control (ids " + who +
+              (count > 8 ? ", ..." : "") + "); their DDS discovery or data path is stuck";
+    spdlog::error("world: {}", reason_);
+    return Outcome::Ended;
   }
 
   // A step that takes long says whom it waits for: slow is allowed, silent is not.

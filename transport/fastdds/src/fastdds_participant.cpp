@@ -502,7 +502,8 @@ dds::DomainParticipantQos participant_qos(const ParticipantConfig& config, const
   disc.initial_announcements.period = millis(tuning.init_period_ms);
 
   if (!servers.empty()) {
-    disc.discoveryProtocol = rtps::DiscoveryProtocol_t::CLIENT;
+    disc.discoveryProtocol = tuning.super_client ? rtps::DiscoveryProtocol_t::SUPER_CLIENT
+                                                 : rtps::DiscoveryProtocol_t::CLIENT;
     disc.discoveryServer_client_syncperiod = millis(tuning.ds_sync_ms);
     int server_id = 0;
     for (const std::string& s : servers) {

@@ -12,7 +12,8 @@
 
 namespace flocktrack::world {
 
-enum class Liveness { Alive, Dead };
+// Paused: stopped by a signal (SIGSTOP, or a debugger), waited for.
+enum class Liveness { Alive, Paused, Dead };
 
 // A process as /proc showed it when it joined; pid reuse cannot fool it.
 struct LocalProcess {

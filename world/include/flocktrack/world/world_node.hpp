@@ -40,6 +40,10 @@ struct WorldOptions {
   // or container): drop one whose control is this late. Local agents are
   // waited for as long as their process lives.
   std::chrono::milliseconds agent_timeout{10000};
+  // A lock-step step in which no control came and no agent was dropped for
+  // this long, while none of the agents it waits for was paused (SIGSTOP),
+  // ends the run as failed: slow is waited for, stuck is reported.
+  std::chrono::milliseconds stall_timeout{900000};
   // An agent that sends nothing but rejected controls for this long is dropped.
   std::chrono::milliseconds reject_timeout{10000};
   // Body re-sends to a silent agent: the first after twice the recent step time
