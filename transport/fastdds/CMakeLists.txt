@@ -31,6 +31,7 @@ add_library(flocktrack_fastdds
   src/fastdds_security.cpp
   src/discovery_server.cpp
   src/run_support.cpp
+  src/thread_id_cache.cpp
   $<TARGET_OBJECTS:flocktrack_fastdds_types>
 )
 add_library(flocktrack::fastdds ALIAS flocktrack_fastdds)

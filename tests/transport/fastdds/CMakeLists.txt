@@ -14,3 +14,9 @@ target_include_directories(fastdds_encoding_test PRIVATE ${PROJECT_SOURCE_DIR}/t
 target_link_libraries(fastdds_encoding_test PRIVATE flocktrack_fastdds_types flocktrack::transport GTest::gtest_main
                       flocktrack::options)
 gtest_discover_tests(fastdds_encoding_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 30)
+
+# libfastrtps's syscall(SYS_gettid) answered from a per-thread cache (no network).
+add_executable(thread_id_cache_test thread_id_cache_test.cpp)
+target_include_directories(thread_id_cache_test PRIVATE ${PROJECT_SOURCE_DIR}/transport/fastdds/src)
+target_link_libraries(thread_id_cache_test PRIVATE flocktrack::fastdds GTest::gtest_main)
+gtest_discover_tests(thread_id_cache_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 30)

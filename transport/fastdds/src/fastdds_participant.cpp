@@ -33,6 +33,7 @@
 
 #include "fastdds_security.hpp"
 #include "fastdds_settings.hpp"
+#include "thread_id_cache.hpp"
 #include "type_bindings.hpp"
 
 namespace flocktrack::transport {
@@ -552,6 +553,7 @@ std::unique_ptr<Participant> create_fastdds_participant(const ParticipantConfig&
   std::call_once(log_once, [] { dds::Log::SetVerbosity(dds::Log::Kind::Error); });
 
   const Tuning tuning = Tuning::from_environment();
+  if (tuning.tid_cache) install_thread_id_cache();
   const std::vector<std::string> servers = discovery_servers_from_environment();
   // Every port of the domain, for every index a participant may claim, must
   // stay inside the domain's own slice: the next domain's participants must

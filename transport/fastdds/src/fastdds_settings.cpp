@@ -74,6 +74,7 @@ Tuning Tuning::from_environment() {
     else if (k == "lock_ids") t.lock_ids = parse_bool(k, v);
     else if (k == "ds_sync_ms") t.ds_sync_ms = parse_int(k, v);
     else if (k == "id_dir") t.id_dir = v;
+    else if (k == "tid_cache") t.tid_cache = parse_bool(k, v);
     else if (k == "super_client") t.super_client = parse_bool(k, v);
     else if (k == "shm_kib") t.shm_kib = parse_int(k, v);
     else throw std::invalid_argument("FLOCKTRACK_FASTDDS_TUNING: unknown knob '" + k + "'");

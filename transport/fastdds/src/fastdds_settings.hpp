@@ -36,6 +36,8 @@ struct Tuning {
   int ds_sync_ms = 5000;           // discovery-server client sync period: how often a client re-sends its
                                    // participant announcement to the server. 250 ms melted 120-agent
                                    // runs down at step 0 on a host with slow syscalls (ladder row 20)
+  bool tid_cache = true;           // answer libfastrtps's syscall(SYS_gettid) from a per-thread cache
+                                   // (thread_id_cache.hpp); 0: every call goes to the kernel
   bool super_client = false;       // discovery-server clients as SUPER_CLIENTs: the server sends each one
                                    // every announcement it holds, not only those of participants it shares
                                    // a topic with (an experiment against the step-0 relay burst)
