@@ -33,9 +33,11 @@ struct Tuning {
   bool recreate = false;           // change partitions by recreating the endpoint, as Cyclone DDS must:
                                    // Cyclone 0.10 ignores a remote endpoint's live partition change
   bool lock_ids = true;            // claim participant indices with lock files
-  int ds_sync_ms = 5000;           // discovery-server client sync period: how often a client re-sends its
-                                   // participant announcement to the server. 250 ms melted 120-agent
-                                   // runs down at step 0 on a host with slow syscalls (ladder row 20)
+  int ds_sync_ms = 1000;           // discovery-server client sync period: how often a client re-sends its
+                                   // participant announcement to the server, and the delay before its
+                                   // endpoints are matched with the server's. With the thread-id cache,
+                                   // 120 joined in 5.7-7.0 s against 9.1-9.9 s at 5000 (ladder row 32);
+                                   // without it, 1000 stalled step 0 (row 29)
   bool tid_cache = true;           // answer libfastrtps's syscall(SYS_gettid) from a per-thread cache
                                    // (thread_id_cache.hpp); 0: every call goes to the kernel
   bool super_client = false;       // discovery-server clients as SUPER_CLIENTs: the server sends each one
