@@ -465,33 +465,37 @@ class WorldSession {
   // Ends a step in which agents that run (neither dead nor paused) sent no
   // control for --stall-timeout: waiting longer would only hide a stuck run.
   Outcome stalled(const StepState& s, int k, Clock::duration quiet) {
-    std::string who;
-    int count = 0;
-    for (std::size_t i = 0; i < s.agents.size(); ++i) {
-      if (!s.waiting_for(static_cast<int>(i))) continue;
-      if (++count <= 8) who += (who.empty() ? "" : ", ") + std::to_string(s.agents[i].id);
-    }
+    const Awaited who = awaited(s);
     reason_ = "step " + std::to_string(k) + " made no progress for " +
               std::to_string(std::chrono::duration_cast<std::chrono::seconds>(quiet).count()) +
-              " s (--stall-timeout): " + std::to_string(count) + " running agent(s) sent no control (ids " + who +
-              (count > 8 ? ", ..." : "") + "); their DDS discovery or data path is stuck";
+              " s (--stall-timeout): " + std::to_string(who.count) + " running agent(s) sent no control (ids " +
+              who.ids + "); their DDS discovery or data path is stuck";
     spdlog::error("world: {}", reason_);
     return Outcome::Ended;
   }
 
   // A step that takes long says whom it waits for: slow is allowed, silent is not.
   void report_waiting(const StepState& s, int k, Clock::duration waited) const {
-    std::string who;
+    const Awaited who = awaited(s);
+    const double seconds = std::chrono::duration<double>(waited).count();
+    spdlog::info("world: step {} waits for {} agent(s) after {:.0f} s: {}", k, who.count, seconds, who.ids);
+    print_line("waiting " + std::to_string(k) + " " + std::to_string(who.count) + " " +
+               std::to_string(static_cast<long>(seconds)));
+  }
+
+  // The agents a step still waits for: how many, and the first 8 ids.
+  struct Awaited {
     int count = 0;
+    std::string ids;
+  };
+  static Awaited awaited(const StepState& s) {
+    Awaited a;
     for (std::size_t i = 0; i < s.agents.size(); ++i) {
       if (!s.waiting_for(static_cast<int>(i))) continue;
-      if (++count <= 8) who += (who.empty() ? "" : ", ") + std::to_string(s.agents[i].id);
+      if (++a.count <= 8) a.ids += (a.ids.empty() ? "" : ", ") + std::to_string(s.agents[i].id);
     }
-    const double seconds = std::chrono::duration<double>(waited).count();
-    spdlog::info("world: step {} waits for {} agent(s) after {:.0f} s: {}{}", k, count, seconds, who,
-                 count > 8 ? ", ..." : "");
-    print_line("waiting " + std::to_string(k) + " " + std::to_string(count) + " " +
-               std::to_string(static_cast<long>(seconds)));
+    if (a.count > 8) a.ids += ", ...";
+    return a;
   }
 
   void judge(StepState& s, const Control& c, const ParticipantKey& sender, int k) {
