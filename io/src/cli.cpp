@@ -103,6 +103,13 @@ double CommandLine::get_double(const std::string& name) const {
   return x;
 }
 
+std::chrono::milliseconds CommandLine::get_seconds(const std::string& name) const {
+  const double seconds = get_double(name);
+  if (!(seconds > 0.0 && seconds <= 86400.0))
+    throw UsageError("--" + name + " must be > 0 and <= 86400 seconds, got " + get(name));
+  return std::chrono::milliseconds(static_cast<long long>(seconds * 1000));
+}
+
 bool CommandLine::flag_set(const std::string& name) const { return values_.count(name) > 0; }
 
 std::string CommandLine::help() const {

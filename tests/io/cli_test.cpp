@@ -86,6 +86,28 @@ TEST(CommandLine, Errors) {
   }
 }
 
+TEST(CommandLine, Seconds) {
+  CommandLine cl("prog", "waits");
+  cl.option("timeout", "SECONDS", "how long", "2.5");
+  ASSERT_TRUE(parse(cl, {}));
+  EXPECT_EQ(cl.get_seconds("timeout"), std::chrono::milliseconds(2500));
+  for (const char* bad : {"0", "-1", "86401", "inf", "x"}) {
+    CommandLine c("prog", "waits");
+    c.option("timeout", "SECONDS", "how long");
+    ASSERT_TRUE(parse(c, {"--timeout", bad}));
+    EXPECT_THROW(c.get_seconds("timeout"), UsageError) << bad;
+  }
+  CommandLine zero("prog", "waits");
+  zero.option("timeout", "SECONDS", "how long");
+  ASSERT_TRUE(parse(zero, {"--timeout", "0"}));
+  try {
+    zero.get_seconds("timeout");
+    FAIL();
+  } catch (const UsageError& e) {
+    EXPECT_STREQ(e.what(), "--timeout must be > 0 and <= 86400 seconds, got 0");
+  }
+}
+
 }  // namespace
 }  // namespace flocktrack::io
 

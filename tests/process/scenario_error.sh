@@ -26,6 +26,14 @@ set +e; "$BIN/flocktrack" run --scenario "$SRC/scenarios/sine.pbtxt" --agents 3 
 grep -q -- "--wave must be in \[0, 10000\], got -1" "$WORK/err4.txt" || fail "--wave message: $(cat "$WORK/err4.txt")"
 ! grep -qE "logs in|started" "$WORK/err4.txt" || fail "--wave -1: the launcher started the run: $(cat "$WORK/err4.txt")"
 [ ! -e "$WORK/run4" ] || fail "--wave -1: the launcher created the run folder (started processes?)"
+# Timeouts in seconds, checked by the launcher (they used to reach the world and fail it).
+for opt in --agent-timeout --stall-timeout; do
+  rm -rf "$WORK/run6"
+  set +e; "$BIN/flocktrack" run --scenario "$SRC/scenarios/sine.pbtxt" --agents 3 $opt 0 --out "$WORK/run6" 2> "$WORK/err6.txt"; rc=$?; set -e
+  [ "$rc" = 2 ] || fail "$opt 0: exit $rc, expected 2"
+  grep -qF -- "$opt must be > 0 and <= 86400 seconds, got 0" "$WORK/err6.txt" || fail "$opt message: $(cat "$WORK/err6.txt")"
+  [ ! -e "$WORK/run6" ] || fail "$opt 0: the launcher created the run folder (started processes?)"
+done
 # --join: checked before anything starts, in the launcher and in sim alike.
 expect_join_error() {  # expect_join_error MESSAGE ARGS...: exit 2, MESSAGE on stderr, no run folder
   local msg=$1 rc

@@ -155,6 +155,9 @@ void claim_domain(const io::CommandLine& cl, RunPlan& plan) {
 
 // flocktrack-world's argv for a lock-step run (--mode and --join add theirs).
 void read_world_args(const io::CommandLine& cl, RunPlan& plan) {
+  // Checked here, so that a bad value is a usage error of this command, not a failed world.
+  cl.get_seconds("agent-timeout");
+  cl.get_seconds("stall-timeout");
   plan.out_dir = cl.get_optional("out").value_or("out/run-" + plan.scenario.name + "-" + plan.law);
   plan.world_args = {sibling("flocktrack-world").string(),
                      "--scenario",

@@ -80,14 +80,6 @@ void declare_options(io::CommandLine& cl) {
       .option("log-level", "LEVEL", "trace, debug, info, warn, error", "info");
 }
 
-// --name as a duration in (0, 86400] seconds; throws naming the bad value.
-std::chrono::milliseconds positive_seconds(const io::CommandLine& cl, const std::string& name) {
-  const double seconds = cl.get_double(name);
-  if (!(seconds > 0.0 && seconds <= 86400.0))
-    throw io::UsageError("--" + name + " must be > 0 and <= 86400 seconds, got " + cl.get(name));
-  return std::chrono::milliseconds(static_cast<long long>(seconds * 1000));
-}
-
 Law read_law(const io::CommandLine& cl) {
   const auto law = parse_law(cl.get("law"));
   if (!law) throw io::UsageError("--law must be " + std::string(kLawChoices) + ", got '" + cl.get("law") + "'");
@@ -112,8 +104,8 @@ void read_world_options(const io::CommandLine& cl, world::WorldOptions& options)
   options.out = cl.get("out");
   options.dds = cl.get("dds");
   options.join_timeout = std::chrono::milliseconds(cl.get_int("join-timeout", 1, 86400) * 1000);
-  options.agent_timeout = positive_seconds(cl, "agent-timeout");
-  options.stall_timeout = positive_seconds(cl, "stall-timeout");
+  options.agent_timeout = cl.get_seconds("agent-timeout");
+  options.stall_timeout = cl.get_seconds("stall-timeout");
   options.snapshot_every = static_cast<int>(cl.get_int("snapshot-every", 0, 1000000000));
   options.progress_lines = cl.flag_set("progress");
 }
@@ -140,7 +132,7 @@ void read_mode_options(const io::CommandLine& cl, WorldRun& run) {
   run.options.target_from_topic = cl.flag_set("target-from-topic");
   if (run.options.target_from_topic && run.realtime_mode)
     throw io::UsageError("--target-from-topic works in --mode lockstep only");
-  run.options.target_timeout = positive_seconds(cl, "target-timeout");
+  run.options.target_timeout = cl.get_seconds("target-timeout");
   run.realtime.control_hz = cl.get_double("control-hz");
   run.realtime.time_scale = cl.get_double("time-scale");
   if (!(run.realtime.time_scale > 0.0 && run.realtime.time_scale <= 1000.0))

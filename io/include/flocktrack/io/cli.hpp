@@ -37,6 +37,8 @@ class CommandLine {
   long long get_int(const std::string& name, long long min, long long max) const;
   std::optional<long long> get_int_optional(const std::string& name, long long min, long long max) const;
   double get_double(const std::string& name) const;
+  // A duration given in seconds, > 0 and <= 86400 (a day); throws UsageError naming the option.
+  std::chrono::milliseconds get_seconds(const std::string& name) const;
   bool flag_set(const std::string& name) const;
 
   std::string help() const;
