@@ -36,8 +36,8 @@ struct Tuning {
   int ds_sync_ms = 1000;           // discovery-server client sync period: how often a client re-sends its
                                    // participant announcement to the server, and the delay before its
                                    // endpoints are matched with the server's. With the thread-id cache,
-                                   // 120 joined in 5.7-7.0 s against 9.1-9.9 s at 5000 (ladder row 32);
-                                   // without it, 1000 stalled step 0 (row 29)
+                                   // 120 joined in 5.7-7.0 s against 9.1-9.9 s at 5000 (ladder row 33);
+                                   // without it, 1000 stalled step 0 (rows 30 and 32b)
   bool tid_cache = true;           // answer libfastrtps's syscall(SYS_gettid) from a per-thread cache
                                    // (thread_id_cache.hpp); 0: every call goes to the kernel
   bool super_client = false;       // discovery-server clients as SUPER_CLIENTs: the server sends each one
